@@ -1,0 +1,46 @@
+#ifndef EVOLOOP_PARTICIPANTS_COMMON_OPTIONS_H_
+#define EVOLOOP_PARTICIPANTS_COMMON_OPTIONS_H_
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace evoloop::dds {
+
+enum class Transport {
+  kSharedMemoryAndUdp,  // default: shared memory on one host, UDPv4 between hosts
+  kUdpOnly,
+};
+
+// How a participant joins DDS; filled from the command line and the environment.
+struct ParticipantOptions {
+  std::string name;         // participant name shown by discovery tools
+  int domain_id = 0;        // 0..232 (Fast DDS's port mapping ends there)
+  std::string profile_file;  // Fast DDS XML profiles; empty = built-in transports below
+  Transport transport = Transport::kSharedMemoryAndUdp;
+  bool localhost_only = false;  // UDP on 127.0.0.1 only (as ROS_LOCALHOST_ONLY=1)
+};
+
+// Command-line values before they are resolved against the environment.
+struct DdsFlags {
+  int domain_id = -1;  // -1: take ROS_DOMAIN_ID, else 0
+  std::string profile_file;
+  std::string transport = "shm";
+  bool localhost_only = false;
+};
+
+// Adds --domain, --profile, --transport and --localhost to an application.
+void AddDdsFlags(CLI::App& app, DdsFlags& flags);
+
+// Applies ROS_DOMAIN_ID, FASTRTPS_DEFAULT_PROFILES_FILE and ROS_LOCALHOST_ONLY where a flag was
+// not given, and checks the result. Throws dds::Error with a one-line message.
+ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::string& name);
+
+// The largest domain id whose ports fit in 16 bits with Fast DDS's default port mapping.
+constexpr int kMaxDomainId = 232;
+
+}  // namespace evoloop::dds
+
+#endif  // EVOLOOP_PARTICIPANTS_COMMON_OPTIONS_H_

@@ -1,0 +1,112 @@
+#ifndef EVOLOOP_PARTICIPANTS_COMMON_READER_H_
+#define EVOLOOP_PARTICIPANTS_COMMON_READER_H_
+
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "common/errors.h"
+#include "common/participant.h"
+#include "common/qos.h"
+
+namespace evoloop::dds {
+
+// What a reader tells its owner; every callback runs on a Fast DDS thread.
+template <class Message>
+struct ReaderCallbacks {
+  // Each valid sample, in arrival order. When empty, samples wait for Take().
+  std::function<void(const Message&)> on_sample;
+  // Matched writers that are alive / no longer alive (liveliness lease expired, or gone).
+  std::function<void(int alive, int not_alive)> on_liveliness_changed;
+};
+
+// A typed DataReader, either pushing samples to a callback or polled with Take().
+template <class PubSubType>
+class Reader {
+ public:
+  using Message = typename PubSubType::type;
+
+  Reader(Participant& participant, const std::string& topic_name, QosPreset preset,
+         ReaderCallbacks<Message> callbacks = {})
+      : Reader(participant, topic_name, ReaderQos(preset), std::move(callbacks)) {}
+
+  Reader(Participant& participant, const std::string& topic_name,
+         const eprosima::fastdds::dds::DataReaderQos& qos, ReaderCallbacks<Message> callbacks = {})
+      : participant_(participant), listener_(std::move(callbacks)) {
+    auto* topic = participant.GetTopic(topic_name,
+                                       eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto mask = eprosima::fastdds::dds::StatusMask::liveliness_changed();
+    if (listener_.callbacks.on_sample) mask << eprosima::fastdds::dds::StatusMask::data_available();
+    reader_ = participant.subscriber()->create_datareader(topic, qos, &listener_, mask);
+    if (reader_ == nullptr) throw Error("cannot create a reader on '" + topic_name + "'");
+  }
+
+  ~Reader() {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // The next valid sample, if one is waiting (polling mode).
+  std::optional<Message> Take() { return TakeNext(reader_); }
+
+  // Waits up to timeout for a sample to take; true when one is there.
+  bool WaitForSample(std::chrono::milliseconds timeout) {
+    return reader_->wait_for_unread_message(
+        eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1000.0));
+  }
+
+  int MatchedWriters() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+
+  bool WaitForWriters(int count, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (MatchedWriters() < count) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
+
+  eprosima::fastdds::dds::DataReader* native() const { return reader_; }
+
+ private:
+  static std::optional<Message> TakeNext(eprosima::fastdds::dds::DataReader* reader) {
+    Message message;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&message, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return message;
+    }
+    return std::nullopt;
+  }
+
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    explicit Listener(ReaderCallbacks<Message> c) : callbacks(std::move(c)) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      while (auto message = TakeNext(reader)) callbacks.on_sample(*message);
+    }
+    void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+      if (callbacks.on_liveliness_changed) callbacks.on_liveliness_changed(s.alive_count, s.not_alive_count);
+    }
+    ReaderCallbacks<Message> callbacks;
+  };
+
+  Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace evoloop::dds
+
+#endif  // EVOLOOP_PARTICIPANTS_COMMON_READER_H_
