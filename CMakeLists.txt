@@ -20,6 +20,7 @@ option(EVOLOOP_BUILD_BENCH "Build the benchmarks under bench/" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(EvoloopDependencies)
 include(EvoloopIdl)
+include(EvoloopTesting)
 
 # Warnings for our own code; generated code is included as SYSTEM and stays quiet.
 add_library(evoloop_warnings INTERFACE)

@@ -6,6 +6,8 @@ find_package(fastrtps 2.9 REQUIRED)           # libfastrtps-dev (Fast DDS 2.9)
 find_package(CycloneDDS 0.10 REQUIRED)        # cyclonedds-dev
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d flann)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)   # libeigen3-dev
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters registration)  # libpcl-dev
+find_package(Ceres 2.1 REQUIRED)              # libceres-dev
 find_package(CLI11 2 REQUIRED)                # libcli11-dev
 find_package(yaml-cpp 0.7 REQUIRED)           # libyaml-cpp-dev
 find_package(nlohmann_json 3 REQUIRED)        # nlohmann-json3-dev

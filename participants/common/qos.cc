@@ -70,6 +70,9 @@ fdds::DataWriterQos WriterQos(QosPreset preset) {
   Apply(PoliciesFor(preset), qos);
   // A reliable writer blocks at most this long when a keep-all history is full.
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(2.0);
+  // Heartbeats every 100 ms instead of 3 s: a lost fragment of a large frame, or a sample a
+  // reader missed while discovery completed, is repaired within a frame period or two.
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0.1);
   return qos;
 }
 

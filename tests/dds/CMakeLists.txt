@@ -1,0 +1,25 @@
+# The DDS layer, the link check on both vendors, and bad input to executables and IDL.
+evoloop_add_gtest(dds_options_test options_test.cc LIBS evoloop_dds)
+
+add_executable(dds_pubsub_test pubsub_test.cc)
+target_link_libraries(dds_pubsub_test PRIVATE evoloop_dds GTest::gtest_main evoloop_warnings)
+evoloop_add_dds_test(NAME dds_pubsub COMMAND $<TARGET_FILE:dds_pubsub_test>)
+
+# Vendor interoperability: full-size RGB-D sensor_msgs/Image samples, every byte checked.
+set(pair ${CMAKE_CURRENT_SOURCE_DIR}/linkcheck_pair.sh)
+evoloop_add_dds_test(NAME linkcheck_fastdds_to_cyclone
+                     COMMAND ${pair} evoloop-linkcheck-cyclone evoloop-linkcheck)
+evoloop_add_dds_test(NAME linkcheck_cyclone_to_fastdds
+                     COMMAND ${pair} evoloop-linkcheck evoloop-linkcheck-cyclone)
+evoloop_add_dds_test(NAME linkcheck_fastdds_to_fastdds
+                     COMMAND ${pair} evoloop-linkcheck evoloop-linkcheck)
+
+# Each XML profile in launch_scripts/profiles loads and carries frames.
+foreach(profile shm_udp udp_only unicast_peers)
+  evoloop_add_dds_test(NAME linkcheck_profile_${profile}
+                       COMMAND env FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/launch_scripts/profiles/${profile}.xml
+                               ${pair} evoloop-linkcheck evoloop-linkcheck 10)
+endforeach()
+
+evoloop_add_dds_test(NAME cli_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.sh)
+add_test(NAME idl_errors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/idl_errors.sh ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Bad input to the executables: each case must give exactly one error line naming the problem
+# and a non-zero exit, never a stack dump or a hang.
+set -u
+bin=$EVOLOOP_BIN
+failures=0
+
+# expect EXIT_CODE PATTERN COMMAND...
+expect() {
+  local want=$1 pattern=$2
+  shift 2
+  local out rc lines
+  out=$(timeout 20 "$@" 2>&1 </dev/null)
+  rc=$?
+  lines=$(printf '%s\n' "$out" | grep -c .)
+  if [ "$rc" -ne "$want" ] || [ "$lines" -ne 1 ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $want), $lines line(s), pattern '$pattern':"
+    printf '%s\n' "$out" | head -n 5 | sed 's/^/    /'
+    failures=$((failures + 1))
+  else
+    echo "ok: $* -> $out"
+  fi
+}
+
+expect 2 "bogus" "$bin/evoloop-linkcheck" --bogus send
+expect 2 "subcommand" "$bin/evoloop-linkcheck"
+expect 2 "count" "$bin/evoloop-linkcheck" send --count 0
+expect 1 "no-such-profile.xml" "$bin/evoloop-linkcheck" --profile /no-such-profile.xml send
+expect 1 "domain id 300" "$bin/evoloop-linkcheck" --domain 300 send
+expect 1 "ROS_DOMAIN_ID 'x1'" env ROS_DOMAIN_ID=x1 "$bin/evoloop-linkcheck" send
+expect 2 "bogus" "$bin/evoloop-linkcheck-cyclone" send --bogus
+expect 2 "send' or 'receive" "$bin/evoloop-linkcheck-cyclone" listen
+expect 1 "domain id 300" "$bin/evoloop-linkcheck-cyclone" send --domain 300
+expect 1 "ROS_DOMAIN_ID 'x1'" env ROS_DOMAIN_ID=x1 "$bin/evoloop-linkcheck-cyclone" receive
+
+echo "cli_errors: $failures failure(s)"
+[ "$failures" -eq 0 ]

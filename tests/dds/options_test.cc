@@ -1,0 +1,90 @@
+// How participants resolve their domain, profile and transport from flags and environment.
+#include "common/options.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "common/errors.h"
+
+namespace evoloop::dds {
+namespace {
+
+class OptionsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const char* name : {"ROS_DOMAIN_ID", "FASTRTPS_DEFAULT_PROFILES_FILE", "ROS_LOCALHOST_ONLY"}) {
+      unsetenv(name);
+    }
+  }
+};
+
+TEST_F(OptionsTest, DefaultsToDomainZeroAndBuiltInTransports) {
+  const ParticipantOptions o = ResolveParticipantOptions(DdsFlags{}, "p");
+  EXPECT_EQ(o.domain_id, 0);
+  EXPECT_EQ(o.name, "p");
+  EXPECT_TRUE(o.profile_file.empty());
+  EXPECT_EQ(o.transport, Transport::kSharedMemoryAndUdp);
+  EXPECT_FALSE(o.localhost_only);
+}
+
+TEST_F(OptionsTest, FlagWinsOverRosDomainId) {
+  setenv("ROS_DOMAIN_ID", "17", 1);
+  EXPECT_EQ(ResolveParticipantOptions(DdsFlags{}, "p").domain_id, 17);
+  DdsFlags flags;
+  flags.domain_id = 42;
+  EXPECT_EQ(ResolveParticipantOptions(flags, "p").domain_id, 42);
+}
+
+TEST_F(OptionsTest, RefusesUnreachableDomainIds) {
+  DdsFlags flags;
+  flags.domain_id = kMaxDomainId + 1;
+  EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error);
+  flags.domain_id = -7;
+  EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error);
+  flags.domain_id = kMaxDomainId;
+  EXPECT_EQ(ResolveParticipantOptions(flags, "p").domain_id, kMaxDomainId);
+}
+
+TEST_F(OptionsTest, RefusesMalformedRosDomainId) {
+  for (const char* bad : {"abc", "3x", "", "999"}) {
+    setenv("ROS_DOMAIN_ID", bad, 1);
+    if (std::string(bad).empty()) {
+      EXPECT_EQ(ResolveParticipantOptions(DdsFlags{}, "p").domain_id, 0) << "empty means unset";
+    } else {
+      EXPECT_THROW(ResolveParticipantOptions(DdsFlags{}, "p"), Error) << bad;
+    }
+  }
+}
+
+TEST_F(OptionsTest, MissingProfileIsAnErrorNamingTheFile) {
+  DdsFlags flags;
+  flags.profile_file = "/nonexistent/profile.xml";
+  try {
+    ResolveParticipantOptions(flags, "p");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/profile.xml"), std::string::npos);
+  }
+}
+
+TEST_F(OptionsTest, ProfileAndLocalhostFromEnvironment) {
+  const std::string profile = ::testing::TempDir() + "/evoloop_profile.xml";
+  std::ofstream(profile) << "<dds/>";
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+  setenv("ROS_LOCALHOST_ONLY", "1", 1);
+  const ParticipantOptions o = ResolveParticipantOptions(DdsFlags{}, "p");
+  EXPECT_EQ(o.profile_file, profile);
+  EXPECT_TRUE(o.localhost_only);
+}
+
+TEST_F(OptionsTest, UdpTransportFlag) {
+  DdsFlags flags;
+  flags.transport = "udp";
+  EXPECT_EQ(ResolveParticipantOptions(flags, "p").transport, Transport::kUdpOnly);
+}
+
+}  // namespace
+}  // namespace evoloop::dds
