@@ -50,7 +50,6 @@ struct ReceiveOptions {
 
 Image MakeFrame(const StreamSpec& stream, uint32_t seq) {
   Image image;
-  image.header().stamp(ToRosTime(WallNowNs()));
   image.header().frame_id("linkcheck/" + std::to_string(seq));
   image.width(EVOLOOP_LINKCHECK_WIDTH);
   image.height(EVOLOOP_LINKCHECK_HEIGHT);
@@ -59,6 +58,7 @@ Image MakeFrame(const StreamSpec& stream, uint32_t seq) {
   image.step(EVOLOOP_LINKCHECK_WIDTH * stream.bytes_per_pixel);
   image.data().resize(static_cast<size_t>(image.step()) * image.height());
   evoloop_linkcheck_fill(stream.id, seq, image.data().data(), image.data().size());
+  image.header().stamp(ToRosTime(WallNowNs()));  // after filling: latency is the link's alone
   return image;
 }
 

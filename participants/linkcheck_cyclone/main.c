@@ -175,9 +175,6 @@ static int run_send(dds_entity_t participant, dds_entity_t topics[STREAMS], cons
       const size_t bytes = pixels * kBytesPerPixel[s];
       sensor_msgs_msg_Image image;
       memset(&image, 0, sizeof image);
-      const int64_t now = wall_ns();
-      image.header.stamp.sec = (int32_t)(now / 1000000000);
-      image.header.stamp.nanosec = (uint32_t)(now % 1000000000);
       snprintf(frame_id, sizeof frame_id, "linkcheck/%ld", seq);
       image.header.frame_id = frame_id;
       image.height = EVOLOOP_LINKCHECK_HEIGHT;
@@ -189,6 +186,9 @@ static int run_send(dds_entity_t participant, dds_entity_t topics[STREAMS], cons
       image.data._length = (uint32_t)bytes;
       image.data._maximum = (uint32_t)bytes;
       image.data._release = false;
+      const int64_t now = wall_ns(); /* after filling: latency is the link's alone */
+      image.header.stamp.sec = (int32_t)(now / 1000000000);
+      image.header.stamp.nanosec = (uint32_t)(now % 1000000000);
       dds_return_t rc = dds_write(writers[s], &image);
       if (rc != DDS_RETCODE_OK) {
         fprintf(stderr, PROGRAM ": error: %s: frame %ld not sent: %s\n", kTopics[s], seq,
