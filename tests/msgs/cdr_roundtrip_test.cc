@@ -343,8 +343,8 @@ struct Sample<sm::Image> {
     m.encoding("bgr8");
     m.is_bigendian(1);
     m.step(9u);
-    m.data(std::vector<uint8_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 250, 251, 252, 253, 254, 255, 0, 17,
-                                42});
+    m.data(
+        std::vector<uint8_t>{1, 2, 3, 4, 5, 6, 7, 8, 9, 250, 251, 252, 253, 254, 255, 0, 17, 42});
     return m;
   }
   static void Check(const sm::Image& m) {
@@ -663,10 +663,10 @@ struct Sample<em::EvaluationResult> {
     m.frames_processed(180u);
     m.episode_duration(62.75);
     m.wall_duration(64.125);
-    m.closures(std::vector<em::LoopClosure>{
-        MakeLoopClosure(101, 3, 0.5f, 30u, true, true, 0.05),
-        MakeLoopClosure(102, 4, 0.25f, 21u, true, false, 1.5),
-        MakeLoopClosure(150, 60, 0.75f, 44u, false, false, 0.0)});
+    m.closures(
+        std::vector<em::LoopClosure>{MakeLoopClosure(101, 3, 0.5f, 30u, true, true, 0.05),
+                                     MakeLoopClosure(102, 4, 0.25f, 21u, true, false, 1.5),
+                                     MakeLoopClosure(150, 60, 0.75f, 44u, false, false, 0.0)});
     return m;
   }
   static void Check(const em::EvaluationResult& m) {
@@ -791,13 +791,14 @@ size_t FirstMismatch(const uint8_t* a, const uint8_t* b, size_t n) {
 template <typename T>
 class CdrRoundTrip : public ::testing::Test {};
 
-using AllGeneratedTypes = ::testing::Types<
-    bi::Time, std_msgs::msg::Header, std_msgs::msg::String, std_msgs::msg::Bool, gm::Vector3,
-    gm::Point, gm::Quaternion, gm::Pose, gm::PoseWithCovariance, gm::Twist,
-    gm::TwistWithCovariance, gm::Transform, sm::RegionOfInterest, sm::Image, sm::CameraInfo,
-    nav_msgs::msg::Odometry, rosgraph_msgs::msg::Clock, em::Parameter, em::StageTimings,
-    em::SlamInfo, em::EpisodePlan, em::EpisodeCommand, em::EpisodeStatus, em::EvaluationRequest,
-    em::LoopClosure, em::EvaluationResult, em::RobotStatus, em::GaProgress>;
+using AllGeneratedTypes =
+    ::testing::Types<bi::Time, std_msgs::msg::Header, std_msgs::msg::String, std_msgs::msg::Bool,
+                     gm::Vector3, gm::Point, gm::Quaternion, gm::Pose, gm::PoseWithCovariance,
+                     gm::Twist, gm::TwistWithCovariance, gm::Transform, sm::RegionOfInterest,
+                     sm::Image, sm::CameraInfo, nav_msgs::msg::Odometry, rosgraph_msgs::msg::Clock,
+                     em::Parameter, em::StageTimings, em::SlamInfo, em::EpisodePlan,
+                     em::EpisodeCommand, em::EpisodeStatus, em::EvaluationRequest, em::LoopClosure,
+                     em::EvaluationResult, em::RobotStatus, em::GaProgress>;
 
 // Test names from the ROS name: "sensor_msgs::msg::dds_::Image_" -> "sensor_msgs_Image".
 struct RosTypeNames {

@@ -54,17 +54,17 @@ inline bool SharedDataExists(const std::string& path) {
 
 // Use at the start of a test body (it returns from it): skips the test when `path` is missing,
 // or fails it when EVOLOOP_REQUIRE_SHARED_DATA=1.
-#define EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(path)                                              \
-  do {                                                                                         \
-    const std::string evoloop_shared_path_ = (path);                                           \
-    if (!::evoloop::test::SharedDataExists(evoloop_shared_path_)) {                            \
-      if (::evoloop::test::SharedDataRequired()) {                                             \
-        GTEST_FAIL() << "shared data missing: " << evoloop_shared_path_                        \
+#define EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(path)                                                  \
+  do {                                                                                             \
+    const std::string evoloop_shared_path_ = (path);                                               \
+    if (!::evoloop::test::SharedDataExists(evoloop_shared_path_)) {                                \
+      if (::evoloop::test::SharedDataRequired()) {                                                 \
+        GTEST_FAIL() << "shared data missing: " << evoloop_shared_path_                            \
                      << " (EVOLOOP_REQUIRE_SHARED_DATA=1; set EVOLOOP_SHARED_DATA to its folder)"; \
-      }                                                                                        \
-      GTEST_SKIP() << "shared data not there: " << evoloop_shared_path_                        \
-                   << " (set EVOLOOP_SHARED_DATA to the shared data folder)";                  \
-    }                                                                                          \
+      }                                                                                            \
+      GTEST_SKIP() << "shared data not there: " << evoloop_shared_path_                            \
+                   << " (set EVOLOOP_SHARED_DATA to the shared data folder)";                      \
+    }                                                                                              \
   } while (0)
 
 #endif  // EVOLOOP_TESTS_SUPPORT_SHARED_DATA_H_
