@@ -38,7 +38,8 @@ void AddDdsFlags(CLI::App& app, DdsFlags& flags) {
   app.add_option("--profile", flags.profile_file,
                  "Fast DDS XML profiles file (default: FASTRTPS_DEFAULT_PROFILES_FILE, else "
                  "built-in transports)");
-  app.add_option("--transport", flags.transport, "built-in transports: shm (shared memory + UDP) or udp")
+  app.add_option("--transport", flags.transport,
+                 "built-in transports: shm (shared memory + UDP) or udp")
       ->check(CLI::IsMember({"shm", "udp"}));
   app.add_flag("--localhost", flags.localhost_only,
                "UDP on 127.0.0.1 only (also ROS_LOCALHOST_ONLY=1)");
@@ -54,8 +55,9 @@ ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::s
     requested = ParseDomainId(env, "ROS_DOMAIN_ID");
   }
   if (requested < 0 || requested > kMaxDomainId) {
-    throw Error("domain id " + std::to_string(requested) + " is unreachable: Fast DDS maps only domains 0.." +
-                std::to_string(kMaxDomainId) + " to UDP ports");
+    throw Error("domain id " + std::to_string(requested) +
+                " is unreachable: Fast DDS maps only domains 0.." + std::to_string(kMaxDomainId) +
+                " to UDP ports");
   }
   options.domain_id = requested;
   options.profile_file = flags.profile_file;
@@ -63,7 +65,8 @@ ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::s
   if (!options.profile_file.empty() && !std::filesystem::is_regular_file(options.profile_file)) {
     throw Error("XML profile '" + options.profile_file + "' does not exist");
   }
-  options.transport = flags.transport == "udp" ? Transport::kUdpOnly : Transport::kSharedMemoryAndUdp;
+  options.transport =
+      flags.transport == "udp" ? Transport::kUdpOnly : Transport::kSharedMemoryAndUdp;
   options.localhost_only = flags.localhost_only || Env("ROS_LOCALHOST_ONLY") == "1";
   return options;
 }

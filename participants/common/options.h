@@ -16,8 +16,8 @@ enum class Transport {
 
 // How a participant joins DDS; filled from the command line and the environment.
 struct ParticipantOptions {
-  std::string name;         // participant name shown by discovery tools
-  int domain_id = 0;        // 0..232 (Fast DDS's port mapping ends there)
+  std::string name;          // participant name shown by discovery tools
+  int domain_id = 0;         // 0..232 (Fast DDS's port mapping ends there)
   std::string profile_file;  // Fast DDS XML profiles; empty = built-in transports below
   Transport transport = Transport::kSharedMemoryAndUdp;
   bool localhost_only = false;  // UDP on 127.0.0.1 only (as ROS_LOCALHOST_ONLY=1)

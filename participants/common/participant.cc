@@ -2,9 +2,9 @@
 
 #include <memory>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "common/errors.h"
 
@@ -85,7 +85,8 @@ fdds::Topic* Participant::GetTopic(const std::string& name, fdds::TypeSupport ty
       type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     throw Error("cannot register type " + type.get_type_name());
   }
-  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic =
+      participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) throw Error("cannot create topic '" + name + "'");
   topics_.emplace(name, topic);
   return topic;

@@ -39,8 +39,8 @@ class Reader {
   Reader(Participant& participant, const std::string& topic_name,
          const eprosima::fastdds::dds::DataReaderQos& qos, ReaderCallbacks<Message> callbacks = {})
       : participant_(participant), listener_(std::move(callbacks)) {
-    auto* topic = participant.GetTopic(topic_name,
-                                       eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto* topic =
+        participant.GetTopic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     auto mask = eprosima::fastdds::dds::StatusMask::liveliness_changed();
     if (listener_.callbacks.on_sample) mask << eprosima::fastdds::dds::StatusMask::data_available();
     reader_ = participant.subscriber()->create_datareader(topic, qos, &listener_, mask);
@@ -97,7 +97,8 @@ class Reader {
     }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
-      if (callbacks.on_liveliness_changed) callbacks.on_liveliness_changed(s.alive_count, s.not_alive_count);
+      if (callbacks.on_liveliness_changed)
+        callbacks.on_liveliness_changed(s.alive_count, s.not_alive_count);
     }
     ReaderCallbacks<Message> callbacks;
   };

@@ -26,8 +26,8 @@ class Writer {
   Writer(Participant& participant, const std::string& topic_name,
          const eprosima::fastdds::dds::DataWriterQos& qos)
       : participant_(participant) {
-    auto* topic = participant.GetTopic(topic_name,
-                                       eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    auto* topic =
+        participant.GetTopic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     writer_ = participant.publisher()->create_datawriter(topic, qos);
     if (writer_ == nullptr) throw Error("cannot create a writer on '" + topic_name + "'");
   }

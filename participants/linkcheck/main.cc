@@ -1,8 +1,8 @@
 // evoloop-linkcheck: sends or receives full-size RGB-D frames (sensor_msgs/Image, 640x480 rgb8
 // and 16UC1) whose bytes follow a verifiable pattern, to prove that a DDS link, or another DDS
 // vendor at the other end (evoloop-linkcheck-cyclone), carries them intact.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <map>
@@ -75,8 +75,8 @@ std::string CheckFrame(const StreamSpec& stream, const Image& image, uint32_t* s
   if (image.data().size() != static_cast<size_t>(step) * EVOLOOP_LINKCHECK_HEIGHT) {
     return "data holds " + std::to_string(image.data().size()) + " bytes";
   }
-  const size_t bad = evoloop_linkcheck_first_mismatch(stream.id, *seq, image.data().data(),
-                                                      image.data().size());
+  const size_t bad =
+      evoloop_linkcheck_first_mismatch(stream.id, *seq, image.data().data(), image.data().size());
   if (bad != image.data().size()) return "byte " + std::to_string(bad) + " differs";
   return "";
 }
@@ -112,7 +112,8 @@ int Send(const dds::ParticipantOptions& dds_options, const SendOptions& options,
     std::this_thread::sleep_until(next);
   }
   bool acknowledged = true;
-  for (auto& writer : writers) acknowledged = writer->WaitForAcknowledgments(timeout) && acknowledged;
+  for (auto& writer : writers)
+    acknowledged = writer->WaitForAcknowledgments(timeout) && acknowledged;
   spdlog::info("sent {} frame pairs; {}", sent,
                acknowledged ? "all acknowledged" : "NOT all acknowledged");
   return acknowledged && sent == options.count ? 0 : 1;
@@ -140,7 +141,8 @@ int Receive(const dds::ParticipantOptions& dds_options, const ReceiveOptions& op
   for (const auto& stream : kStreams) {
     dds::ReaderCallbacks<Image> callbacks;
     callbacks.on_sample = [&, stream](const Image& image) {
-      const double latency_ms = static_cast<double>(WallNowNs() - ToNanoseconds(image.header().stamp())) / 1e6;
+      const double latency_ms =
+          static_cast<double>(WallNowNs() - ToNanoseconds(image.header().stamp())) / 1e6;
       uint32_t seq = 0;
       const std::string problem = CheckFrame(stream, image, &seq);
       std::lock_guard<std::mutex> lock(mutex);
@@ -172,13 +174,15 @@ int Receive(const dds::ParticipantOptions& dds_options, const ReceiveOptions& op
   bool ok = true;
   for (const auto& stream : kStreams) {
     const StreamTally& tally = tallies[stream.id];
-    const bool stream_ok = tally.intact.size() == static_cast<size_t>(options.count) && tally.corrupted == 0;
+    const bool stream_ok =
+        tally.intact.size() == static_cast<size_t>(options.count) && tally.corrupted == 0;
     ok = ok && stream_ok;
     spdlog::info("{}: {}/{} frames intact, {} corrupted, latency median {:.2f} ms, p99 {:.2f} ms",
                  stream.topic, tally.intact.size(), options.count, tally.corrupted,
                  Percentile(tally.latencies_ms, 0.5), Percentile(tally.latencies_ms, 0.99));
     int shown = 0;
-    for (uint32_t seq = 0; seq < static_cast<uint32_t>(options.count) && !stream_ok && shown < 10; ++seq) {
+    for (uint32_t seq = 0; seq < static_cast<uint32_t>(options.count) && !stream_ok && shown < 10;
+         ++seq) {
       if (tally.intact.count(seq) == 0) {
         spdlog::error("{}: frame {} missing", stream.topic, seq);
         ++shown;
@@ -204,14 +208,16 @@ int main(int argc, char** argv) {
   evoloop::SendOptions send;
   auto* send_cmd = app.add_subcommand("send", "publish frame pairs once readers have matched");
   send_cmd->add_option("--count", send.count, "frame pairs to send")->check(CLI::Range(1, 1000000));
-  send_cmd->add_option("--rate", send.rate, "frame pairs per second")->check(CLI::Range(0.1, 1000.0));
+  send_cmd->add_option("--rate", send.rate, "frame pairs per second")
+      ->check(CLI::Range(0.1, 1000.0));
   send_cmd->add_option("--readers", send.readers, "readers to wait for")->check(CLI::Range(1, 64));
   send_cmd->add_option("--timeout", send.timeout, "s to wait for readers and acknowledgments")
       ->check(CLI::PositiveNumber);
 
   evoloop::ReceiveOptions receive;
   auto* receive_cmd = app.add_subcommand("receive", "take frame pairs and verify every byte");
-  receive_cmd->add_option("--count", receive.count, "frame pairs expected")->check(CLI::Range(1, 1000000));
+  receive_cmd->add_option("--count", receive.count, "frame pairs expected")
+      ->check(CLI::Range(1, 1000000));
   receive_cmd->add_option("--timeout", receive.timeout, "s to wait for all of them")
       ->check(CLI::PositiveNumber);
 

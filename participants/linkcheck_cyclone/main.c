@@ -39,11 +39,11 @@ struct options {
 };
 
 static void usage(FILE* out) {
-  fprintf(out,
-          "usage: " PROGRAM " send|receive [--count N] [--rate HZ] [--readers N] [--timeout S]\n"
-          "       [--domain ID] [--localhost]\n"
-          "  send     publish N frame pairs (640x480 rgb8 + 16UC1) once N readers matched\n"
-          "  receive  take N frame pairs and verify every byte; exit 0 when all are intact\n");
+  fprintf(out, "usage: " PROGRAM
+               " send|receive [--count N] [--rate HZ] [--readers N] [--timeout S]\n"
+               "       [--domain ID] [--localhost]\n"
+               "  send     publish N frame pairs (640x480 rgb8 + 16UC1) once N readers matched\n"
+               "  receive  take N frame pairs and verify every byte; exit 0 when all are intact\n");
 }
 
 static int fail_usage(const char* what) {
@@ -60,14 +60,11 @@ static int parse_number(const char* text, double min, double max, double* out) {
 }
 
 static int parse_options(int argc, char** argv, struct options* o) {
-  static const struct option kLong[] = {{"count", required_argument, 0, 'c'},
-                                        {"rate", required_argument, 0, 'r'},
-                                        {"readers", required_argument, 0, 'n'},
-                                        {"timeout", required_argument, 0, 't'},
-                                        {"domain", required_argument, 0, 'd'},
-                                        {"localhost", no_argument, 0, 'l'},
-                                        {"help", no_argument, 0, 'h'},
-                                        {0, 0, 0, 0}};
+  static const struct option kLong[] = {
+      {"count", required_argument, 0, 'c'},   {"rate", required_argument, 0, 'r'},
+      {"readers", required_argument, 0, 'n'}, {"timeout", required_argument, 0, 't'},
+      {"domain", required_argument, 0, 'd'},  {"localhost", no_argument, 0, 'l'},
+      {"help", no_argument, 0, 'h'},          {0, 0, 0, 0}};
   double v = 0;
   char msg[256];
   if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
@@ -140,10 +137,12 @@ static int64_t wall_ns(void) {
   return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
 }
 
-static int run_send(dds_entity_t participant, dds_entity_t topics[STREAMS], const struct options* o) {
+static int run_send(dds_entity_t participant, dds_entity_t topics[STREAMS],
+                    const struct options* o) {
   dds_entity_t writers[STREAMS];
   dds_qos_t* qos = reliable_keep_all();
-  for (int s = 0; s < STREAMS; ++s) writers[s] = dds_create_writer(participant, topics[s], qos, NULL);
+  for (int s = 0; s < STREAMS; ++s)
+    writers[s] = dds_create_writer(participant, topics[s], qos, NULL);
   dds_delete_qos(qos);
   for (int s = 0; s < STREAMS; ++s) {
     if (writers[s] < 0) {
@@ -205,9 +204,11 @@ static int run_send(dds_entity_t participant, dds_entity_t topics[STREAMS], cons
   free(buffer);
   int acked = 1;
   for (int s = 0; s < STREAMS; ++s) {
-    if (dds_wait_for_acks(writers[s], (dds_duration_t)(o->timeout * 1e9)) != DDS_RETCODE_OK) acked = 0;
+    if (dds_wait_for_acks(writers[s], (dds_duration_t)(o->timeout * 1e9)) != DDS_RETCODE_OK)
+      acked = 0;
   }
-  printf(PROGRAM ": sent %ld frame pairs; %s\n", sent, acked ? "all acknowledged" : "NOT all acknowledged");
+  printf(PROGRAM ": sent %ld frame pairs; %s\n", sent,
+         acked ? "all acknowledged" : "NOT all acknowledged");
   return acked && sent == o->count ? 0 : 1;
 }
 
@@ -216,10 +217,12 @@ static int compare_double(const void* a, const void* b) {
   return (x > y) - (x < y);
 }
 
-static int run_receive(dds_entity_t participant, dds_entity_t topics[STREAMS], const struct options* o) {
+static int run_receive(dds_entity_t participant, dds_entity_t topics[STREAMS],
+                       const struct options* o) {
   dds_entity_t readers[STREAMS];
   dds_qos_t* qos = reliable_keep_all();
-  for (int s = 0; s < STREAMS; ++s) readers[s] = dds_create_reader(participant, topics[s], qos, NULL);
+  for (int s = 0; s < STREAMS; ++s)
+    readers[s] = dds_create_reader(participant, topics[s], qos, NULL);
   dds_delete_qos(qos);
   for (int s = 0; s < STREAMS; ++s) {
     if (readers[s] < 0) {
@@ -247,17 +250,20 @@ static int run_receive(dds_entity_t participant, dds_entity_t topics[STREAMS], c
       took = 1;
       if (info.valid_data) {
         const sensor_msgs_msg_Image* image = samples[0];
-        const int64_t stamp = (int64_t)image->header.stamp.sec * 1000000000 + image->header.stamp.nanosec;
+        const int64_t stamp =
+            (int64_t)image->header.stamp.sec * 1000000000 + image->header.stamp.nanosec;
         const double latency_ms = (double)(wall_ns() - stamp) / 1e6;
-        const size_t bytes = (size_t)EVOLOOP_LINKCHECK_WIDTH * EVOLOOP_LINKCHECK_HEIGHT * kBytesPerPixel[s];
+        const size_t bytes =
+            (size_t)EVOLOOP_LINKCHECK_WIDTH * EVOLOOP_LINKCHECK_HEIGHT * kBytesPerPixel[s];
         uint32_t seq = 0;
-        const int ok = evoloop_linkcheck_parse_frame_id(image->header.frame_id, &seq) &&
-                       seq < (uint32_t)o->count && image->width == EVOLOOP_LINKCHECK_WIDTH &&
-                       image->height == EVOLOOP_LINKCHECK_HEIGHT &&
-                       strcmp(image->encoding, kEncodings[s]) == 0 &&
-                       image->step == EVOLOOP_LINKCHECK_WIDTH * kBytesPerPixel[s] &&
-                       image->data._length == bytes &&
-                       evoloop_linkcheck_first_mismatch((uint32_t)s, seq, image->data._buffer, bytes) == bytes;
+        const int ok =
+            evoloop_linkcheck_parse_frame_id(image->header.frame_id, &seq) &&
+            seq < (uint32_t)o->count && image->width == EVOLOOP_LINKCHECK_WIDTH &&
+            image->height == EVOLOOP_LINKCHECK_HEIGHT &&
+            strcmp(image->encoding, kEncodings[s]) == 0 &&
+            image->step == EVOLOOP_LINKCHECK_WIDTH * kBytesPerPixel[s] &&
+            image->data._length == bytes &&
+            evoloop_linkcheck_first_mismatch((uint32_t)s, seq, image->data._buffer, bytes) == bytes;
         if (!ok) {
           ++corrupted[s];
           fprintf(stderr, PROGRAM ": error: %s: corrupted frame '%s'\n", kTopics[s],
@@ -275,8 +281,10 @@ static int run_receive(dds_entity_t participant, dds_entity_t topics[STREAMS], c
   for (int s = 0; s < STREAMS; ++s) {
     qsort(latencies[s], (size_t)intact[s], sizeof(double), compare_double);
     const double median = intact[s] > 0 ? latencies[s][intact[s] / 2] : 0.0;
-    const double p99 = intact[s] > 0 ? latencies[s][(long)(0.99 * (double)(intact[s] - 1) + 0.5)] : 0.0;
-    printf(PROGRAM ": %s: %ld/%ld frames intact, %ld corrupted, latency median %.2f ms, p99 %.2f ms\n",
+    const double p99 =
+        intact[s] > 0 ? latencies[s][(long)(0.99 * (double)(intact[s] - 1) + 0.5)] : 0.0;
+    printf(PROGRAM
+           ": %s: %ld/%ld frames intact, %ld corrupted, latency median %.2f ms, p99 %.2f ms\n",
            kTopics[s], intact[s], o->count, corrupted[s], median, p99);
     if (intact[s] != o->count || corrupted[s] != 0) all_ok = 0;
     for (long seq = 0, shown = 0; seq < o->count && intact[s] != o->count && shown < 10; ++seq) {
@@ -306,7 +314,8 @@ int main(int argc, char** argv) {
   }
   dds_entity_t participant = evoloop_cyclone_participant(domain, o.localhost);
   if (participant < 0) {
-    fprintf(stderr, PROGRAM ": error: cannot create a participant: %s\n", dds_strretcode(participant));
+    fprintf(stderr, PROGRAM ": error: cannot create a participant: %s\n",
+            dds_strretcode(participant));
     return 1;
   }
   dds_topic_descriptor_t* descriptor = evoloop_ros2_descriptor_new(&sensor_msgs_msg_Image_desc);
@@ -315,11 +324,13 @@ int main(int argc, char** argv) {
   for (int s = 0; s < STREAMS && rc == 0; ++s) {
     topics[s] = dds_create_topic(participant, descriptor, kTopics[s], NULL, NULL);
     if (topics[s] < 0) {
-      fprintf(stderr, PROGRAM ": error: cannot create topic %s: %s\n", kTopics[s], dds_strretcode(topics[s]));
+      fprintf(stderr, PROGRAM ": error: cannot create topic %s: %s\n", kTopics[s],
+              dds_strretcode(topics[s]));
       rc = 1;
     }
   }
-  if (rc == 0) rc = o.send ? run_send(participant, topics, &o) : run_receive(participant, topics, &o);
+  if (rc == 0)
+    rc = o.send ? run_send(participant, topics, &o) : run_receive(participant, topics, &o);
   dds_delete(participant);
   evoloop_ros2_descriptor_free(descriptor);
   return rc;
