@@ -27,7 +27,16 @@ add_library(evoloop_warnings INTERFACE)
 target_compile_options(evoloop_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(idl)
+# Libraries without DDS, then the participants that adapt them, then benchmarks.
+foreach(dir camera sim base)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(participants)
+if(EVOLOOP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
 
 if(EVOLOOP_BUILD_TESTS)
   enable_testing()

@@ -1,2 +1,7 @@
 add_subdirectory(dds)
 add_subdirectory(msgs)
+foreach(dir camera sim base robot)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

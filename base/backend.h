@@ -1,0 +1,26 @@
+#ifndef EVOLOOP_BASE_BACKEND_H_
+#define EVOLOOP_BASE_BACKEND_H_
+
+#include <optional>
+
+#include "base/types.h"
+
+namespace evoloop::base {
+
+// What the base controller needs from a drive: the simulator today, a Kobuki over its serial
+// protocol later. Time is given by the caller (wall or simulated), never read inside.
+class BaseBackend {
+ public:
+  virtual ~BaseBackend() = default;
+  // Drives with this (already limited) velocity for dt seconds.
+  virtual void Advance(const Velocity& command, double dt) = 0;
+  // Pose and velocity as the wheel odometry reports them (drifts).
+  virtual Pose2 odometry_pose() const = 0;
+  virtual Velocity odometry_velocity() const = 0;
+  // The true pose where the backend knows it (the simulator), else nothing.
+  virtual std::optional<Pose2> true_pose() const = 0;
+};
+
+}  // namespace evoloop::base
+
+#endif  // EVOLOOP_BASE_BACKEND_H_

@@ -1,0 +1,1 @@
+evoloop_add_gtest(base_controller_test base_controller_test.cc LIBS evoloop_base)
