@@ -1,7 +1,9 @@
 #ifndef EVOLOOP_PARTICIPANTS_COMMON_READER_H_
 #define EVOLOOP_PARTICIPANTS_COMMON_READER_H_
 
+#include <array>
 #include <chrono>
+#include <cstring>
 #include <functional>
 #include <optional>
 #include <string>
@@ -17,13 +19,32 @@
 
 namespace evoloop::dds {
 
+// Identifies the writer a sample came from, comparable with the writer of a liveliness change.
+struct WriterId {
+  std::array<uint8_t, 16> value{};
+  bool operator==(const WriterId& o) const { return value == o.value; }
+  bool operator!=(const WriterId& o) const { return !(*this == o); }
+  static WriterId From(const eprosima::fastdds::dds::InstanceHandle_t& handle) {
+    WriterId id;
+    std::memcpy(id.value.data(), handle.value, id.value.size());
+    return id;
+  }
+};
+
+// A matched writer became alive, or stopped being alive (lease expired, or it is gone).
+struct LivelinessChange {
+  int alive = 0;      // writers alive now
+  int not_alive = 0;  // writers matched but not alive now
+  WriterId writer;    // the writer whose state changed
+  bool lost = false;  // that writer is no longer alive
+};
+
 // What a reader tells its owner; every callback runs on a Fast DDS thread.
 template <class Message>
 struct ReaderCallbacks {
-  // Each valid sample, in arrival order. When empty, samples wait for Take().
-  std::function<void(const Message&)> on_sample;
-  // Matched writers that are alive / no longer alive (liveliness lease expired, or gone).
-  std::function<void(int alive, int not_alive)> on_liveliness_changed;
+  // Each valid sample, in arrival order, with its writer. When empty, samples wait for Take().
+  std::function<void(const Message&, const WriterId&)> on_sample;
+  std::function<void(const LivelinessChange&)> on_liveliness_changed;
 };
 
 // A typed DataReader, either pushing samples to a callback or polled with Take().
@@ -93,12 +114,21 @@ class Reader {
   struct Listener : eprosima::fastdds::dds::DataReaderListener {
     explicit Listener(ReaderCallbacks<Message> c) : callbacks(std::move(c)) {}
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-      while (auto message = TakeNext(reader)) callbacks.on_sample(*message);
+      Message message;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (reader->take_next_sample(&message, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) callbacks.on_sample(message, WriterId::From(info.publication_handle));
+      }
     }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
-      if (callbacks.on_liveliness_changed)
-        callbacks.on_liveliness_changed(s.alive_count, s.not_alive_count);
+      if (!callbacks.on_liveliness_changed) return;
+      LivelinessChange change;
+      change.alive = s.alive_count;
+      change.not_alive = s.not_alive_count;
+      change.writer = WriterId::From(s.last_publication_handle);
+      change.lost = s.alive_count_change < 0;
+      callbacks.on_liveliness_changed(change);
     }
     ReaderCallbacks<Message> callbacks;
   };

@@ -140,7 +140,7 @@ int Receive(const dds::ParticipantOptions& dds_options, const ReceiveOptions& op
   std::vector<std::unique_ptr<dds::Reader<ImageType>>> readers;
   for (const auto& stream : kStreams) {
     dds::ReaderCallbacks<Image> callbacks;
-    callbacks.on_sample = [&, stream](const Image& image) {
+    callbacks.on_sample = [&, stream](const Image& image, const dds::WriterId&) {
       const double latency_ms =
           static_cast<double>(WallNowNs() - ToNanoseconds(image.header().stamp())) / 1e6;
       uint32_t seq = 0;

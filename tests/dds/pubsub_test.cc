@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -49,7 +50,7 @@ TEST(PubSubTest, CallbackReaderReceivesEverySampleInOrder) {
   std::mutex mutex;
   std::vector<std::string> got;
   ReaderCallbacks<std_msgs::msg::String> callbacks;
-  callbacks.on_sample = [&](const std_msgs::msg::String& s) {
+  callbacks.on_sample = [&](const std_msgs::msg::String& s, const WriterId&) {
     std::lock_guard<std::mutex> lock(mutex);
     got.push_back(s.data());
   };
@@ -100,20 +101,39 @@ TEST(PubSubTest, DurableResultsReachACoordinatorThatStartsLate) {
   for (uint32_t i = 0; i < 20; ++i) EXPECT_EQ(counts[i], i);
 }
 
-TEST(PubSubTest, LivelinessTellsWhenTheCommanderDisappears) {
+TEST(PubSubTest, LivelinessTellsWhichWriterDisappeared) {
   Participant base(Options("base"));
-  std::atomic<int> alive{-1};
+  std::mutex mutex;
+  int alive = -1;
+  std::optional<WriterId> sender;
+  std::optional<WriterId> lost;
   ReaderCallbacks<std_msgs::msg::String> callbacks;
-  callbacks.on_liveliness_changed = [&](int alive_count, int) { alive = alive_count; };
+  callbacks.on_sample = [&](const std_msgs::msg::String&, const WriterId& from) {
+    std::lock_guard<std::mutex> lock(mutex);
+    sender = from;
+  };
+  callbacks.on_liveliness_changed = [&](const LivelinessChange& c) {
+    std::lock_guard<std::mutex> lock(mutex);
+    alive = c.alive;
+    if (c.lost) lost = c.writer;
+  };
   Reader<StringType> reader(base, "rt/test/command", QosPreset::kCommand, callbacks);
+  auto locked = [&](auto pred) {
+    return [&, pred] {
+      std::lock_guard<std::mutex> lock(mutex);
+      return pred();
+    };
+  };
   {
     Participant commander(Options("commander"));
     Writer<StringType> writer(commander, "rt/test/command", QosPreset::kCommand);
     ASSERT_TRUE(writer.WaitForReaders(1, milliseconds(10000)));
     ASSERT_TRUE(writer.Write(Text("start")));
-    ASSERT_TRUE(Eventually([&] { return alive.load() == 1; }));
+    ASSERT_TRUE(Eventually(locked([&] { return alive == 1 && sender.has_value(); })));
   }
-  EXPECT_TRUE(Eventually([&] { return alive.load() == 0; }));
+  ASSERT_TRUE(Eventually(locked([&] { return alive == 0 && lost.has_value(); })));
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(*lost, *sender);  // the lost writer is the one the sample came from
 }
 
 TEST(PubSubTest, OneTopicNameCannotCarryTwoTypes) {
