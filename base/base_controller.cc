@@ -85,11 +85,17 @@ Velocity BaseController::LimitAcceleration(const Velocity& target, double dt) co
                   step(applied_.angular, target.angular, options_.limits.max_angular_acceleration)};
 }
 
+void BaseController::CheckWatchdogs(double wall_now) {
+  if (episode_.running() && wall_now - last_heartbeat_wall_ > options_.command_timeout) {
+    std::ostringstream reason;
+    reason << "no heartbeat from the commander for " << options_.command_timeout << " s";
+    AbortRunning(reason.str());
+  }
+}
+
 void BaseController::Step(double dt, double wall_now) {
   if (dt <= 0.0) return;
-  if (episode_.running() && wall_now - last_heartbeat_wall_ > options_.command_timeout) {
-    AbortRunning("no heartbeat from the commander for " + std::to_string(options_.command_timeout) + " s");
-  }
+  CheckWatchdogs(wall_now);
   Velocity target;
   if (estop_) {
     target = Velocity{};

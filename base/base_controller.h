@@ -41,13 +41,18 @@ class BaseController {
   bool OnCmdVel(const Velocity& command, double wall_now, std::string* why);
 
   // Episode commands. Start: false with the reason when refused (busy, invalid plan, e-stop).
-  bool StartEpisode(const std::string& id, const EpisodePlan& plan, double wall_now, std::string* why);
+  bool StartEpisode(const std::string& id, const EpisodePlan& plan, double wall_now,
+                    std::string* why);
   void Heartbeat(const std::string& id, double wall_now);
   void AbortEpisode(const std::string& id, const std::string& reason);
   void OnCommanderLost();
 
   void SetEstop(bool engaged);
   bool estop() const { return estop_; }
+
+  // Aborts a running episode whose heartbeats stopped. Step does it too; call it on its own
+  // when robot time stands still (a simulated clock that stopped ticking).
+  void CheckWatchdogs(double wall_now);
 
   // Advances the robot by dt seconds of robot time. The velocity then applied respects the
   // limits, the watchdogs and the e-stop.

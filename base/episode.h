@@ -31,12 +31,14 @@ class EpisodeRunner {
   // The angular velocity to command at time now, given the odometry yaw then.
   double Update(double now, double odometry_yaw);
 
-  bool running() const { return phase_ == EpisodePhase::kSettling || phase_ == EpisodePhase::kTurning; }
+  bool running() const {
+    return phase_ == EpisodePhase::kSettling || phase_ == EpisodePhase::kTurning;
+  }
   EpisodePhase phase() const { return phase_; }
   const std::string& id() const { return id_; }
   const std::string& reason() const { return reason_; }
-  double yaw_travelled() const { return travelled_; }        // rad, signed
-  double progress() const;                                   // 0..1
+  double yaw_travelled() const { return travelled_; }  // rad, signed
+  double progress() const;                             // 0..1
   double elapsed(double now) const { return now - start_time_; }
 
  private:

@@ -39,8 +39,7 @@ void SimBackend::Advance(const Velocity& command, double dt) {
   truth_ = Integrate(truth_, command, dt);
   const OdometryNoise& n = options_.noise;
   measured_.linear = command.linear * linear_scale_;
-  measured_.angular = command.angular * angular_scale_ +
-                      std::abs(command.angular) * n.yaw_drift +
+  measured_.angular = command.angular * angular_scale_ + std::abs(command.angular) * n.yaw_drift +
                       (command.angular != 0.0 ? n.angular_noise * Gaussian() : 0.0);
   odometry_ = Integrate(odometry_, measured_, dt);
 }

@@ -18,9 +18,9 @@ struct OdometryNoise {
 };
 
 struct SimBackendOptions {
-  Pose2 start;          // true start pose in the world
+  Pose2 start;  // true start pose in the world
   OdometryNoise noise;
-  uint64_t seed = 1;    // the same seed and commands give the same odometry
+  uint64_t seed = 1;  // the same seed and commands give the same odometry
 };
 
 // Differential-drive kinematics: the true pose follows the command exactly (exact arc
@@ -39,7 +39,7 @@ class SimBackend : public BaseBackend {
 
   SimBackendOptions options_;
   std::mt19937_64 engine_;
-  double linear_scale_;   // per-run scale errors, drawn once like a real wheel radius error
+  double linear_scale_;  // per-run scale errors, drawn once like a real wheel radius error
   double angular_scale_;
   Pose2 truth_;
   Pose2 odometry_;

@@ -20,10 +20,10 @@ struct Velocity {
 
 // Kobuki's limits: 0.7 m/s and 180 deg/s; accelerations as its driver's defaults.
 struct VelocityLimits {
-  double max_linear = 0.7;                 // m/s
-  double max_angular = M_PI;               // rad/s
-  double max_linear_acceleration = 1.0;    // m/s^2
-  double max_angular_acceleration = 4.0;   // rad/s^2
+  double max_linear = 0.7;                // m/s
+  double max_angular = M_PI;              // rad/s
+  double max_linear_acceleration = 1.0;   // m/s^2
+  double max_angular_acceleration = 4.0;  // rad/s^2
 };
 
 // Wraps an angle to (-pi, pi].

@@ -1,4 +1,4 @@
-#include "common/cli.h"
+#include "participants/common/cli.h"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>

@@ -1,11 +1,11 @@
-#include "common/options.h"
+#include "participants/common/options.h"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <filesystem>
 
-#include "common/errors.h"
+#include "participants/common/errors.h"
 
 namespace evoloop::dds {
 namespace {

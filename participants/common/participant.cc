@@ -1,4 +1,4 @@
-#include "common/participant.h"
+#include "participants/common/participant.h"
 
 #include <memory>
 
@@ -6,7 +6,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
-#include "common/errors.h"
+#include "participants/common/errors.h"
 
 namespace evoloop::dds {
 namespace fdds = eprosima::fastdds::dds;

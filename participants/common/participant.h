@@ -11,7 +11,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "common/options.h"
+#include "participants/common/options.h"
 
 namespace evoloop::dds {
 

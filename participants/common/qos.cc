@@ -1,4 +1,4 @@
-#include "common/qos.h"
+#include "participants/common/qos.h"
 
 namespace evoloop::dds {
 namespace fdds = eprosima::fastdds::dds;

@@ -13,9 +13,9 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "common/errors.h"
-#include "common/participant.h"
-#include "common/qos.h"
+#include "participants/common/errors.h"
+#include "participants/common/participant.h"
+#include "participants/common/qos.h"
 
 namespace evoloop::dds {
 

@@ -1,4 +1,4 @@
-#include "common/shutdown.h"
+#include "participants/common/shutdown.h"
 
 #include <csignal>
 #include <ctime>

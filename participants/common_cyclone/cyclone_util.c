@@ -1,4 +1,4 @@
-#include "common_cyclone/cyclone_util.h"
+#include "participants/common_cyclone/cyclone_util.h"
 
 #include <errno.h>
 #include <stdio.h>

@@ -10,15 +10,15 @@
 #include <set>
 #include <vector>
 
-#include "common/cli.h"
-#include "common/options.h"
-#include "common/participant.h"
-#include "common/reader.h"
-#include "common/ros_time.h"
-#include "common/shutdown.h"
-#include "common/topic_names.h"
-#include "common/writer.h"
-#include "linkcheck/pattern.h"
+#include "participants/common/cli.h"
+#include "participants/common/options.h"
+#include "participants/common/participant.h"
+#include "participants/common/reader.h"
+#include "participants/common/ros_time.h"
+#include "participants/common/shutdown.h"
+#include "participants/common/topic_names.h"
+#include "participants/common/writer.h"
+#include "participants/linkcheck/pattern.h"
 #include "sensor_msgsPubSubTypes.h"
 
 namespace evoloop {

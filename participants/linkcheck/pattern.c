@@ -1,4 +1,4 @@
-#include "linkcheck/pattern.h"
+#include "participants/linkcheck/pattern.h"
 
 #include <stdio.h>
 #include <string.h>

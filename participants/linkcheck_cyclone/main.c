@@ -8,10 +8,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "common/topic_names.h"
-#include "common_cyclone/cyclone_util.h"
 #include "dds/dds.h"
-#include "linkcheck/pattern.h"
+#include "participants/common/topic_names.h"
+#include "participants/common_cyclone/cyclone_util.h"
+#include "participants/linkcheck/pattern.h"
 #include "sensor_msgs.h"
 
 #define PROGRAM "evoloop-linkcheck-cyclone"

@@ -20,7 +20,8 @@ SimBackendOptions Exact() {
 }
 
 std::unique_ptr<BaseController> Controller(const SimBackendOptions& sim = Exact()) {
-  return std::make_unique<BaseController>(std::make_unique<SimBackend>(sim), BaseControllerOptions{});
+  return std::make_unique<BaseController>(std::make_unique<SimBackend>(sim),
+                                          BaseControllerOptions{});
 }
 
 // Runs the controller for seconds of robot time, wall time advancing alike, heartbeating the

@@ -1,5 +1,5 @@
 // How participants resolve their domain, profile and transport from flags and environment.
-#include "common/options.h"
+#include "participants/common/options.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "common/errors.h"
+#include "participants/common/errors.h"
 
 namespace evoloop::dds {
 namespace {

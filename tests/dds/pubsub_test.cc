@@ -9,11 +9,11 @@
 #include <thread>
 #include <vector>
 
-#include "common/options.h"
-#include "common/participant.h"
-#include "common/reader.h"
-#include "common/writer.h"
 #include "evoloop_msgsPubSubTypes.h"
+#include "participants/common/options.h"
+#include "participants/common/participant.h"
+#include "participants/common/reader.h"
+#include "participants/common/writer.h"
 #include "std_msgsPubSubTypes.h"
 
 namespace evoloop::dds {

@@ -1,0 +1,220 @@
+#include "participants/base/base_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <thread>
+
+#include "participants/base/messages.h"
+#include "participants/common/odometry.h"
+#include "participants/common/qos.h"
+#include "participants/common/ros_time.h"
+#include "participants/common/topic_names.h"
+
+namespace evoloop {
+namespace {
+
+constexpr int64_t kStepNs = 20'000'000;  // 50 Hz
+constexpr double kProgressPeriod = 0.5;  // s of robot time between RUNNING updates
+
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+BaseNode::BaseNode(dds::Participant& participant, std::unique_ptr<base::BaseController> controller,
+                   const BaseNodeOptions& options)
+    : options_(options),
+      controller_(std::move(controller)),
+      odom_(participant, EVOLOOP_TOPIC_ODOM, dds::QosPreset::kSensorStream),
+      ground_truth_(participant, EVOLOOP_TOPIC_GROUND_TRUTH, dds::QosPreset::kSensorStream),
+      status_(participant, EVOLOOP_TOPIC_EPISODE_STATUS, dds::QosPreset::kLatestState),
+      cmd_vel_(participant, EVOLOOP_TOPIC_CMD_VEL, dds::QosPreset::kCommand,
+               {[this](const auto& m, const auto&) { OnCmdVel(m); }, {}}),
+      episode_commands_(participant, EVOLOOP_TOPIC_EPISODE_COMMAND, dds::QosPreset::kCommand,
+                        {[this](const auto& m, const auto& from) { OnEpisodeCommand(m, from); },
+                         [this](const dds::LivelinessChange& c) { OnCommandLiveliness(c); }}),
+      estop_(participant, EVOLOOP_TOPIC_ESTOP, dds::QosPreset::kCommand,
+             {[this](const auto& m, const auto&) { OnEstop(m); }, {}}) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (options_.simulated_time) {
+    clock_ = std::make_unique<dds::Reader<rosgraph_msgs::msg::ClockPubSubType>>(
+        participant, EVOLOOP_TOPIC_CLOCK, dds::QosPreset::kSensorStream,
+        dds::ReaderCallbacks<rosgraph_msgs::msg::Clock>{
+            [this](const auto& m, const auto&) { OnClock(m); }, {}});
+  }
+  PublishStatusLocked(options_.simulated_time ? 0 : WallNowNs(), true);
+}
+
+int64_t BaseNode::NowLocked() const {
+  return options_.simulated_time ? std::max<int64_t>(sim_time_ns_, 0) : WallNowNs();
+}
+
+void BaseNode::Spin(ShutdownSignal& shutdown) {
+  auto next = std::chrono::steady_clock::now();
+  while (!shutdown.Requested()) {
+    next += std::chrono::nanoseconds(kStepNs);
+    std::this_thread::sleep_until(next);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (options_.simulated_time) {
+      controller_->CheckWatchdogs(WallSeconds());
+      PublishStatusLocked(NowLocked(), false);
+    } else {
+      StepLocked(kStepNs * 1e-9, WallNowNs(), true);
+    }
+  }
+}
+
+void BaseNode::OnCmdVel(const geometry_msgs::msg::Twist& twist) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string why;
+  if (!controller_->OnCmdVel(base::Velocity{twist.linear().x(), twist.angular().z()}, WallSeconds(),
+                             &why)) {
+    spdlog::warn("{} (dropped: {} so far)", why, controller_->dropped_commands());
+  }
+}
+
+void BaseNode::OnEpisodeCommand(const evoloop_msgs::msg::EpisodeCommand& command,
+                                const dds::WriterId& from) {
+  if (command.robot_id() != options_.robot_id) return;  // another robot's
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double wall = WallSeconds();
+  switch (command.kind()) {
+    case evoloop_msgs::msg::EPISODE_START: {
+      // A repeated start of the running episode (the commander resends until it sees a status)
+      // only keeps it alive.
+      const base::EpisodeReport running = controller_->episode();
+      if (running.id == command.episode_id() && (running.phase == base::EpisodePhase::kSettling ||
+                                                 running.phase == base::EpisodePhase::kTurning)) {
+        controller_->Heartbeat(command.episode_id(), wall);
+        break;
+      }
+      const base::EpisodePlan plan{command.plan().turns(), command.plan().angular_speed(),
+                                   command.plan().settle_time()};
+      std::string why;
+      if (controller_->StartEpisode(command.episode_id(), plan, wall, &why)) {
+        commander_ = from;
+        commander_name_ = command.commander();
+        spdlog::info("episode '{}' from {}: {} turns at {} rad/s", command.episode_id(),
+                     command.commander(), plan.turns, plan.angular_speed);
+        PublishStatusLocked(NowLocked(), true);
+      } else {
+        spdlog::warn("episode '{}' from {} refused: {}", command.episode_id(), command.commander(),
+                     why);
+        PublishRefusalLocked(command.episode_id(), why, NowLocked());
+      }
+      break;
+    }
+    case evoloop_msgs::msg::EPISODE_HEARTBEAT:
+      controller_->Heartbeat(command.episode_id(), wall);
+      break;
+    case evoloop_msgs::msg::EPISODE_ABORT:
+      controller_->AbortEpisode(command.episode_id(), "aborted by " + command.commander());
+      PublishStatusLocked(NowLocked(), false);
+      break;
+  }
+}
+
+void BaseNode::OnCommandLiveliness(const dds::LivelinessChange& change) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!change.lost || !commander_ || change.writer != *commander_) return;
+  if (controller_->episode().phase == base::EpisodePhase::kTurning ||
+      controller_->episode().phase == base::EpisodePhase::kSettling) {
+    spdlog::warn("commander {} disappeared: stopping", commander_name_);
+  }
+  controller_->OnCommanderLost();
+  commander_.reset();
+  PublishStatusLocked(NowLocked(), false);
+}
+
+void BaseNode::OnEstop(const std_msgs::msg::Bool& engaged) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (engaged.data() != controller_->estop()) {
+    spdlog::warn("e-stop {}", engaged.data() ? "ENGAGED" : "released");
+  }
+  controller_->SetEstop(engaged.data());
+  PublishStatusLocked(NowLocked(), false);
+}
+
+void BaseNode::OnClock(const rosgraph_msgs::msg::Clock& clock) {
+  const int64_t target = ToNanoseconds(clock.clock());
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (sim_time_ns_ < 0) {  // the first tick sets the start of simulated time
+    sim_time_ns_ = target;
+    grid_ns_ = target + kStepNs;
+    PublishStateLocked(target, true);
+    return;
+  }
+  if (target <= sim_time_ns_) {
+    if (target < sim_time_ns_)
+      spdlog::warn("clock went back by {} ms: ignored", (sim_time_ns_ - target) / 1e6);
+    PublishStateLocked(sim_time_ns_, false);  // answer a repeated tick with the same state
+    return;
+  }
+  // Physics on the 50 Hz grid, then the rest of the way to the tick.
+  while (grid_ns_ <= target) {
+    StepLocked((grid_ns_ - sim_time_ns_) * 1e-9, grid_ns_, true);
+    sim_time_ns_ = grid_ns_;
+    grid_ns_ += kStepNs;
+  }
+  if (sim_time_ns_ < target) {
+    StepLocked((target - sim_time_ns_) * 1e-9, target, false);
+    sim_time_ns_ = target;
+  }
+}
+
+void BaseNode::StepLocked(double dt, int64_t stamp_ns, bool publish_odometry) {
+  controller_->Step(dt, WallSeconds());
+  PublishStateLocked(stamp_ns, publish_odometry);
+}
+
+void BaseNode::PublishStateLocked(int64_t stamp_ns, bool publish_odometry) {
+  const base::BaseBackend& backend = controller_->backend();
+  if (publish_odometry) {
+    odom_.Write(ToOdometry(backend.odometry_pose(), backend.odometry_velocity(), stamp_ns, "odom"));
+  }
+  if (auto truth = backend.true_pose()) {
+    ground_truth_.Write(ToOdometry(*truth, controller_->applied_velocity(), stamp_ns, "world"));
+  }
+  PublishStatusLocked(stamp_ns, false);
+}
+
+void BaseNode::PublishStatusLocked(int64_t stamp_ns, bool force) {
+  const base::EpisodeReport r = controller_->episode();
+  const bool running =
+      r.phase == base::EpisodePhase::kSettling || r.phase == base::EpisodePhase::kTurning;
+  const bool changed = r.revision != published_revision_;
+  const bool progress_due = running && r.elapsed - last_progress_time_ >= kProgressPeriod;
+  if (!force && !changed && !progress_due) return;
+  evoloop_msgs::msg::EpisodeStatus status;
+  status.header().stamp(ToRosTime(stamp_ns));
+  status.robot_id(options_.robot_id);
+  status.episode_id(r.id);
+  // The first report of a new episode says STARTED; later ones RUNNING.
+  status.state(running && changed ? evoloop_msgs::msg::EPISODE_STARTED : ToEpisodeState(r.phase));
+  status.progress(r.progress);
+  status.yaw_travelled(r.yaw_travelled);
+  status.elapsed(r.phase == base::EpisodePhase::kIdle ? 0.0 : r.elapsed);
+  status.reason(r.reason);
+  status_.Write(status);
+  if (changed && !running && r.phase != base::EpisodePhase::kIdle) {
+    spdlog::info("episode '{}' {}{}{}", r.id,
+                 r.phase == base::EpisodePhase::kDone ? "done" : "aborted",
+                 r.reason.empty() ? "" : ": ", r.reason);
+  }
+  published_revision_ = r.revision;
+  last_progress_time_ = r.elapsed;
+}
+
+void BaseNode::PublishRefusalLocked(const std::string& episode_id, const std::string& reason,
+                                    int64_t stamp_ns) {
+  evoloop_msgs::msg::EpisodeStatus status;
+  status.header().stamp(ToRosTime(stamp_ns));
+  status.robot_id(options_.robot_id);
+  status.episode_id(episode_id);
+  status.state(evoloop_msgs::msg::EPISODE_REFUSED);
+  status.reason(reason);
+  status_.Write(status);
+}
+
+}  // namespace evoloop

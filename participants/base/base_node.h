@@ -1,0 +1,77 @@
+#ifndef EVOLOOP_PARTICIPANTS_BASE_BASE_NODE_H_
+#define EVOLOOP_PARTICIPANTS_BASE_BASE_NODE_H_
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "base/base_controller.h"
+#include "evoloop_msgsPubSubTypes.h"
+#include "geometry_msgsPubSubTypes.h"
+#include "nav_msgsPubSubTypes.h"
+#include "participants/common/participant.h"
+#include "participants/common/reader.h"
+#include "participants/common/shutdown.h"
+#include "participants/common/writer.h"
+#include "rosgraph_msgsPubSubTypes.h"
+#include "std_msgsPubSubTypes.h"
+
+namespace evoloop {
+
+struct BaseNodeOptions {
+  std::string robot_id = "robot";
+  // Follow rt/clock (simulated time) instead of running a 50 Hz wall-clock loop.
+  bool simulated_time = false;
+};
+
+// evoloop-base's DDS side: turns cmd_vel, episode commands, e-stop and the clock into calls on
+// a BaseController, and publishes odometry (50 Hz of robot time), the true pose where the
+// backend knows it, and episode status.
+class BaseNode {
+ public:
+  BaseNode(dds::Participant& participant, std::unique_ptr<base::BaseController> controller,
+           const BaseNodeOptions& options);
+
+  // Runs until shutdown: the 50 Hz loop in wall time, or watchdogs only in simulated time
+  // (robot time then advances in the clock callback).
+  void Spin(ShutdownSignal& shutdown);
+
+ private:
+  void OnCmdVel(const geometry_msgs::msg::Twist& twist);
+  void OnEpisodeCommand(const evoloop_msgs::msg::EpisodeCommand& command,
+                        const dds::WriterId& from);
+  void OnCommandLiveliness(const dds::LivelinessChange& change);
+  void OnEstop(const std_msgs::msg::Bool& engaged);
+  void OnClock(const rosgraph_msgs::msg::Clock& clock);
+
+  // Advances the controller by dt and publishes what changed; stamp is the robot time after it.
+  void StepLocked(double dt, int64_t stamp_ns, bool publish_odometry);
+  void PublishStateLocked(int64_t stamp_ns, bool publish_odometry);
+  void PublishStatusLocked(int64_t stamp_ns, bool force);
+  void PublishRefusalLocked(const std::string& episode_id, const std::string& reason,
+                            int64_t stamp_ns);
+  int64_t NowLocked() const;
+
+  BaseNodeOptions options_;
+  std::mutex mutex_;
+  std::unique_ptr<base::BaseController> controller_;
+  std::optional<dds::WriterId> commander_;
+  std::string commander_name_;
+  uint64_t published_revision_ = ~0ull;
+  double last_progress_time_ = -1e300;
+  int64_t sim_time_ns_ = -1;  // last clock time reached; -1 before the first clock
+  int64_t grid_ns_ = 0;       // next 50 Hz step time in simulated time
+
+  dds::Writer<nav_msgs::msg::OdometryPubSubType> odom_;
+  dds::Writer<nav_msgs::msg::OdometryPubSubType> ground_truth_;
+  dds::Writer<evoloop_msgs::msg::EpisodeStatusPubSubType> status_;
+  dds::Reader<geometry_msgs::msg::TwistPubSubType> cmd_vel_;
+  dds::Reader<evoloop_msgs::msg::EpisodeCommandPubSubType> episode_commands_;
+  dds::Reader<std_msgs::msg::BoolPubSubType> estop_;
+  std::unique_ptr<dds::Reader<rosgraph_msgs::msg::ClockPubSubType>> clock_;
+};
+
+}  // namespace evoloop
+
+#endif  // EVOLOOP_PARTICIPANTS_BASE_BASE_NODE_H_

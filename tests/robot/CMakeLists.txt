@@ -1,0 +1,6 @@
+# The robot side as separate processes over DDS.
+add_executable(robot_base_process_test base_process_test.cc)
+target_include_directories(robot_base_process_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(robot_base_process_test PRIVATE EVOLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(robot_base_process_test PRIVATE evoloop_dds GTest::gtest_main evoloop_warnings)
+evoloop_add_dds_test(NAME robot_base_process COMMAND $<TARGET_FILE:robot_base_process_test> TIMEOUT 300)
