@@ -60,7 +60,7 @@ std::string OpenError(const std::string& spec, const SourceOptions& options = {}
 const std::vector<std::string> kOneToTen = {"1", "2", "3", "4", "5", "6", "7", "8", "9", "10"};
 
 TEST(ImageFolderSource, Loop10InNaturalOrderAt1Hz) {
-  const std::string dir = evoloop::test::SharedDataPath("tum_fr1_desk_loop10");
+  const std::string dir = evoloop::testing::SharedDataPath("tum_fr1_desk_loop10");
   EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(dir);
   const auto source = OpenSource("images:" + dir);
   EXPECT_EQ(source->size(), 10u);
@@ -184,7 +184,7 @@ TEST(ImageFolderSource, OneCorruptFileAmongGoodOnes) {
 }
 
 TEST(ImageFolderSource, RangeRateIntrinsicsAndRewind) {
-  const std::string dir = evoloop::test::SharedDataPath("tum_fr1_desk_loop10");
+  const std::string dir = evoloop::testing::SharedDataPath("tum_fr1_desk_loop10");
   EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(dir);
   SourceOptions options;
   options.start = 2;

@@ -42,7 +42,7 @@ const char kPairDepthList[] =
 class Fr1PairCopy {
  public:
   Fr1PairCopy() : dir_("tum_fr1_desk_pair_copy") {
-    const std::string source = evoloop::test::SharedDataPath("tum_fr1_desk_pair");
+    const std::string source = evoloop::testing::SharedDataPath("tum_fr1_desk_pair");
     for (const char* file : {"1.png", "2.png", "1_depth.png", "2_depth.png"}) {
       fs::copy_file(fs::path(source) / file, dir_ / file);
     }
@@ -56,9 +56,9 @@ class Fr1PairCopy {
 };
 
 #define REQUIRE_PAIR() \
-  EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(evoloop::test::SharedDataPath("tum_fr1_desk_pair"))
+  EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(evoloop::testing::SharedDataPath("tum_fr1_desk_pair"))
 #define REQUIRE_OFFICE() \
-  EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(evoloop::test::SharedDataPath("tum_fr3_office_17"))
+  EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(evoloop::testing::SharedDataPath("tum_fr3_office_17"))
 
 TEST(TumSource, Fr1PairDeliversMillimetresRgbOrderAndFr1Intrinsics) {
   REQUIRE_PAIR();
@@ -119,7 +119,7 @@ TEST(TumSource, Fr1PairDeliversMillimetresRgbOrderAndFr1Intrinsics) {
 
 TEST(TumSource, Fr3OfficeIsMonocularWithInterpolatedGroundTruth) {
   REQUIRE_OFFICE();
-  TumSource source(evoloop::test::SharedDataPath("tum_fr3_office_17"));
+  TumSource source(evoloop::testing::SharedDataPath("tum_fr3_office_17"));
   EXPECT_EQ(source.size(), 17u);
   EXPECT_FALSE(source.has_depth());
   EXPECT_TRUE(source.has_ground_truth());
@@ -168,7 +168,7 @@ TEST(TumSource, RangeSelectsFramesAndRewindRepeatsThem) {
   options.start = 5;
   options.end = 8;
   const auto source =
-      OpenSource("tum:" + evoloop::test::SharedDataPath("tum_fr3_office_17"), options);
+      OpenSource("tum:" + evoloop::testing::SharedDataPath("tum_fr3_office_17"), options);
   ASSERT_EQ(source->size(), 3u);
   const std::vector<std::string> expected = {
       "rgb/1341847985.746954.png", "rgb/1341847986.762616.png", "rgb/1341847987.758741.png"};

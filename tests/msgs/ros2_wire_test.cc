@@ -31,7 +31,7 @@ struct StmtFinalizer {
 using Db = std::unique_ptr<sqlite3, DbCloser>;
 using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalizer>;
 
-std::string TalkerBagPath() { return evoloop::test::SharedDataPath("rosbag2/talker/talker.db3"); }
+std::string TalkerBagPath() { return evoloop::testing::SharedDataPath("rosbag2/talker/talker.db3"); }
 
 // Read-only: the shared data folder is not writable, and a test must not change it.
 Db OpenReadOnly(const std::string& path) {

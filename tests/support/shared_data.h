@@ -2,7 +2,7 @@
 // what they do when it is not there. Header-only, no DDS: any test target can include it.
 //
 //   TEST(Bag, Reads) {
-//     const std::string bag = evoloop::test::SharedDataPath("rosbag2/talker/talker.db3");
+//     const std::string bag = evoloop::testing::SharedDataPath("rosbag2/talker/talker.db3");
 //     EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(bag);
 //     ...
 //   }
@@ -25,7 +25,7 @@
 #error "define EVOLOOP_SOURCE_DIR (the repository root) for targets that include shared_data.h"
 #endif
 
-namespace evoloop::test {
+namespace evoloop::testing {
 
 // The shared data folder: $EVOLOOP_SHARED_DATA if set and non-empty, else <repo>/../shared/data.
 inline std::string SharedDataDir() {
@@ -50,15 +50,15 @@ inline bool SharedDataExists(const std::string& path) {
   return std::filesystem::exists(path, ec);
 }
 
-}  // namespace evoloop::test
+}  // namespace evoloop::testing
 
 // Use at the start of a test body (it returns from it): skips the test when `path` is missing,
 // or fails it when EVOLOOP_REQUIRE_SHARED_DATA=1.
 #define EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(path)                                                  \
   do {                                                                                             \
     const std::string evoloop_shared_path_ = (path);                                               \
-    if (!::evoloop::test::SharedDataExists(evoloop_shared_path_)) {                                \
-      if (::evoloop::test::SharedDataRequired()) {                                                 \
+    if (!::evoloop::testing::SharedDataExists(evoloop_shared_path_)) {                                \
+      if (::evoloop::testing::SharedDataRequired()) {                                                 \
         GTEST_FAIL() << "shared data missing: " << evoloop_shared_path_                            \
                      << " (EVOLOOP_REQUIRE_SHARED_DATA=1; set EVOLOOP_SHARED_DATA to its folder)"; \
       }                                                                                            \
