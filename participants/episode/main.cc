@@ -123,9 +123,9 @@ int main(int argc, char** argv) {
   app.add_option("--robot-id", o.robot_id, "the robot that runs it");
   app.add_option("--id", o.episode_id, "episode id (default: episode-<time>)");
   app.add_option("--turns", o.turns, "full turns in place; negative: clockwise")->check(CLI::Range(-20.0, 20.0));
-  app.add_option("--speed", o.angular_speed, "rad/s")->check(CLI::PositiveNumber);
+  app.add_option("--speed", o.angular_speed, "rad/s")->check(CLI::Range(0.001, 10.0));
   app.add_option("--settle", o.settle_time, "s standing still first")->check(CLI::Range(0.0, 60.0));
-  app.add_option("--timeout", o.timeout, "s of wall time before giving up")->check(CLI::PositiveNumber);
+  app.add_option("--timeout", o.timeout, "s of wall time before giving up")->check(CLI::Range(0.1, 1e6));
   return evoloop::RunMain(app, argc, argv, [&] {
     evoloop::SetUpLogging("episode", log_level);
     if (o.episode_id.empty()) o.episode_id = "episode-" + std::to_string(evoloop::WallNowNs() / 1000000);

@@ -212,14 +212,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 1000.0));
   send_cmd->add_option("--readers", send.readers, "readers to wait for")->check(CLI::Range(1, 64));
   send_cmd->add_option("--timeout", send.timeout, "s to wait for readers and acknowledgments")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 1e6));
 
   evoloop::ReceiveOptions receive;
   auto* receive_cmd = app.add_subcommand("receive", "take frame pairs and verify every byte");
   receive_cmd->add_option("--count", receive.count, "frame pairs expected")
       ->check(CLI::Range(1, 1000000));
   receive_cmd->add_option("--timeout", receive.timeout, "s to wait for all of them")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 1e6));
 
   return evoloop::RunMain(app, argc, argv, [&] {
     evoloop::SetUpLogging("linkcheck", log_level);

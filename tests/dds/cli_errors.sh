@@ -33,5 +33,18 @@ expect 2 "send' or 'receive" "$bin/evoloop-linkcheck-cyclone" listen
 expect 1 "domain id 300" "$bin/evoloop-linkcheck-cyclone" send --domain 300
 expect 1 "ROS_DOMAIN_ID 'x1'" env ROS_DOMAIN_ID=x1 "$bin/evoloop-linkcheck-cyclone" receive
 
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+printf 'limits:\n  max_speed: 1\n' >"$tmp/unknown_key.yaml"
+printf 'limits:\n  max_linear: -1\n' >"$tmp/negative.yaml"
+printf 'limits: [1, 2\n' >"$tmp/malformed.yaml"
+expect 2 "time" "$bin/evoloop-base" --time fast
+expect 1 "cannot read base config '/no-such.yaml'" "$bin/evoloop-base" --config /no-such.yaml
+expect 1 "unknown key 'limits.max_speed'" "$bin/evoloop-base" --config "$tmp/unknown_key.yaml"
+expect 1 "limits.max_linear must be a positive number" "$bin/evoloop-base" --config "$tmp/negative.yaml"
+expect 1 "malformed.yaml" "$bin/evoloop-base" --config "$tmp/malformed.yaml"
+expect 2 "turns" "$bin/evoloop-episode" --turns 100
+expect 2 "speed" "$bin/evoloop-episode" --speed -1
+
 echo "cli_errors: $failures failure(s)"
 [ "$failures" -eq 0 ]
