@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Starts the robot side of evoloop on this host: the base controller and the camera (and the
+# SLAM once it exists), all on one DDS domain. Stops them all on Ctrl-C, or when one of them ends.
+#
+# usage: launch_scripts/robot.sh --sim [--lockstep] [options]
+#        launch_scripts/robot.sh --backend tum:DIR|images:DIR|freenect [options]
+#   --sim               simulated robot: base (kinematics, odometry drift) + rendered camera
+#   --lockstep          simulated time, one frame at a time after the consumer's answer
+#                       (deterministic; as fast as the machine goes)
+#   --robot-id ID       default: robot
+#   --preset P          sim world: easy, lab (default) or hard
+#   --world FILE        sim world file; --textures DIR: poster images; --seed N
+#   --rate HZ           camera rate (sim default 30)
+#   --domain ID, --profile FILE, --localhost   DDS settings, passed to every participant
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
+
+backend=""
+lockstep=0
+robot_id=robot
+sensor_args=()
+dds_args=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --sim) backend=sim; shift ;;
+    --backend) backend=${2:?--backend needs a value}; shift 2 ;;
+    --lockstep) lockstep=1; shift ;;
+    --robot-id) robot_id=${2:?}; shift 2 ;;
+    --preset|--world|--textures|--seed|--rate) sensor_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --domain|--profile) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --localhost) dds_args+=("$1"); shift ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "robot.sh: error: unknown option '$1' (see launch_scripts/robot.sh --help)" >&2; exit 2 ;;
+  esac
+done
+if [ -z "$backend" ]; then
+  echo "robot.sh: error: choose --sim or --backend tum:DIR|images:DIR|freenect" >&2
+  exit 2
+fi
+"$root/launch_scripts/setup"
+
+pids=()
+stop() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+}
+trap 'stop; exit 130' INT TERM
+
+if [ "$backend" = sim ]; then
+  base_time=wall sensor_time=real
+  if [ "$lockstep" = 1 ]; then base_time=sim sensor_time=lockstep; fi
+  "$bin/evoloop-base" "${dds_args[@]}" --robot-id "$robot_id" --time "$base_time" & pids+=($!)
+  "$bin/evoloop-sensor" "${dds_args[@]}" --backend sim --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
+else
+  sensor_time=real
+  if [ "$lockstep" = 1 ]; then sensor_time=lockstep; fi
+  "$bin/evoloop-sensor" "${dds_args[@]}" --backend "$backend" --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
+fi
+echo "robot.sh: robot '$robot_id' up ($backend$([ "$lockstep" = 1 ] && echo ", lockstep")); Ctrl-C stops it"
+rc=0
+wait -n "${pids[@]}" || rc=$?
+stop
+exit "$rc"
