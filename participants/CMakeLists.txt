@@ -33,3 +33,19 @@ target_link_libraries(evoloop-base PRIVATE evoloop_dds evoloop_base CLI11::CLI11
 
 add_executable(evoloop-episode episode/main.cc)
 target_link_libraries(evoloop-episode PRIVATE evoloop_dds CLI11::CLI11 evoloop_warnings)
+
+add_executable(evoloop-sensor sensor/main.cc sensor/camera_publisher.cc sensor/lockstep.cc
+               sensor/dataset_driver.cc sensor/sim_driver.cc)
+target_link_libraries(evoloop-sensor PRIVATE evoloop_dds evoloop_camera evoloop_sim CLI11::CLI11
+                      evoloop_warnings)
+# A live Kinect only where libfreenect is installed: it cannot be tested without one.
+find_path(FREENECT_INCLUDE_DIR libfreenect_sync.h)
+find_library(FREENECT_SYNC_LIBRARY freenect_sync)
+find_library(FREENECT_LIBRARY freenect)
+if(FREENECT_INCLUDE_DIR AND FREENECT_SYNC_LIBRARY AND FREENECT_LIBRARY)
+  target_sources(evoloop-sensor PRIVATE sensor/freenect_driver.cc)
+  target_compile_definitions(evoloop-sensor PRIVATE EVOLOOP_HAVE_FREENECT)
+  target_include_directories(evoloop-sensor PRIVATE ${FREENECT_INCLUDE_DIR})
+  target_link_libraries(evoloop-sensor PRIVATE ${FREENECT_SYNC_LIBRARY} ${FREENECT_LIBRARY})
+  message(STATUS "evoloop-sensor: Kinect support through libfreenect")
+endif()

@@ -45,6 +45,16 @@ expect 1 "limits.max_linear must be a positive number" "$bin/evoloop-base" --con
 expect 1 "malformed.yaml" "$bin/evoloop-base" --config "$tmp/malformed.yaml"
 expect 2 "turns" "$bin/evoloop-episode" --turns 100
 expect 2 "speed" "$bin/evoloop-episode" --speed -1
+mkdir -p "$tmp/empty"
+printf 'preset: lab\nbogus_knob: 3\n' >"$tmp/world.yaml"
+expect 1 "no such folder" "$bin/evoloop-sensor" --backend tum:/no-such-dir
+expect 1 "no .jpg" "$bin/evoloop-sensor" --backend images:"$tmp/empty"
+expect 1 "unknown backend 'foo'" "$bin/evoloop-sensor" --backend foo:/x
+expect 1 "no JPEG or PNG" "$bin/evoloop-sensor" --textures "$tmp/empty"
+expect 1 "medium" "$bin/evoloop-sensor" --preset medium
+expect 1 "bogus_knob" "$bin/evoloop-sensor" --world "$tmp/world.yaml"
+expect 1 "scaled:R" "$bin/evoloop-sensor" --time fast
+expect 1 "scaled:R" "$bin/evoloop-sensor" --time scaled:0
 
 echo "cli_errors: $failures failure(s)"
 [ "$failures" -eq 0 ]

@@ -27,8 +27,8 @@
 namespace evoloop {
 namespace {
 
-using std::chrono::milliseconds;
 using evoloop::testing::Process;
+using std::chrono::milliseconds;
 using OdometryType = nav_msgs::msg::OdometryPubSubType;
 using Odometry = nav_msgs::msg::Odometry;
 
@@ -70,7 +70,8 @@ class BaseObserver {
     while (std::chrono::steady_clock::now() < deadline) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (!truth_log_.empty() && ToNanoseconds(truth_log_.back().header().stamp()) == stamp_ns) return true;
+        if (!truth_log_.empty() && ToNanoseconds(truth_log_.back().header().stamp()) == stamp_ns)
+          return true;
       }
       std::this_thread::sleep_for(milliseconds(1));
     }
@@ -91,8 +92,9 @@ class BaseObserver {
   dds::Reader<evoloop_msgs::msg::EpisodeStatusPubSubType> status_;
 };
 
-evoloop_msgs::msg::EpisodeCommand Command(const std::string& id, evoloop_msgs::msg::EpisodeCommandKind kind,
-                                          double turns, double speed) {
+evoloop_msgs::msg::EpisodeCommand Command(const std::string& id,
+                                          evoloop_msgs::msg::EpisodeCommandKind kind, double turns,
+                                          double speed) {
   evoloop_msgs::msg::EpisodeCommand c;
   c.robot_id("r1");
   c.episode_id(id);
@@ -131,9 +133,10 @@ SimRun RunOneTurnInSimulatedTime(const std::vector<std::string>& base_args) {
   Process base("evoloop-base", args);
   dds::Participant p(dds::ResolveParticipantOptions({}, "test"));
   BaseObserver observer(p);
-  dds::Writer<rosgraph_msgs::msg::ClockPubSubType> clock(p, EVOLOOP_TOPIC_CLOCK, dds::QosPreset::kSensorStream);
-  dds::Writer<evoloop_msgs::msg::EpisodeCommandPubSubType> commands(p, EVOLOOP_TOPIC_EPISODE_COMMAND,
-                                                                      dds::QosPreset::kCommand);
+  dds::Writer<rosgraph_msgs::msg::ClockPubSubType> clock(p, EVOLOOP_TOPIC_CLOCK,
+                                                         dds::QosPreset::kSensorStream);
+  dds::Writer<evoloop_msgs::msg::EpisodeCommandPubSubType> commands(
+      p, EVOLOOP_TOPIC_EPISODE_COMMAND, dds::QosPreset::kCommand);
   SimRun run;
   EXPECT_TRUE(clock.WaitForReaders(1, milliseconds(10000)));
   EXPECT_TRUE(observer.truth_reader().WaitForWriters(1, milliseconds(10000)));
@@ -149,8 +152,9 @@ SimRun RunOneTurnInSimulatedTime(const std::vector<std::string>& base_args) {
   EXPECT_TRUE(started);
   const std::string id = "turn";
   for (int k = 0; k < 2000; ++k) {
-    commands.Write(Command(id, k < 5 ? evoloop_msgs::msg::EPISODE_START : evoloop_msgs::msg::EPISODE_HEARTBEAT,
-                           1.0, M_PI / 10));
+    commands.Write(
+        Command(id, k < 5 ? evoloop_msgs::msg::EPISODE_START : evoloop_msgs::msg::EPISODE_HEARTBEAT,
+                1.0, M_PI / 10));
     t += kTickNs;
     tick.clock(ToRosTime(t));
     clock.Write(tick);
@@ -168,9 +172,10 @@ SimRun RunOneTurnInSimulatedTime(const std::vector<std::string>& base_args) {
 }
 
 TEST(BaseProcessTest, OneTurnInSimulatedTimeTurnsTheTruePose360Degrees) {
-  const std::string exact = WriteConfig("exact.yaml",
-                                        "sim:\n  odometry_noise: {linear_scale_error: 0, angular_scale_error: 0,"
-                                        " yaw_drift: 0, angular_noise: 0}\n");
+  const std::string exact =
+      WriteConfig("exact.yaml",
+                  "sim:\n  odometry_noise: {linear_scale_error: 0, angular_scale_error: 0,"
+                  " yaw_drift: 0, angular_noise: 0}\n");
   const SimRun run = RunOneTurnInSimulatedTime({"--config", exact});
   ASSERT_TRUE(run.status.has_value());
   EXPECT_EQ(run.status->state(), evoloop_msgs::msg::EPISODE_DONE) << run.status->reason();
@@ -182,7 +187,8 @@ TEST(BaseProcessTest, OneTurnInSimulatedTimeTurnsTheTruePose360Degrees) {
   // Odometry on the 50 Hz grid of simulated time.
   ASSERT_GE(run.odometry.size(), 2u);
   const double span = (ToNanoseconds(run.odometry.back().header().stamp()) -
-                       ToNanoseconds(run.odometry.front().header().stamp())) * 1e-9;
+                       ToNanoseconds(run.odometry.front().header().stamp())) *
+                      1e-9;
   EXPECT_NEAR(static_cast<double>(run.odometry.size() - 1), span * 50.0, 1.0);
 }
 
@@ -198,9 +204,12 @@ TEST(BaseProcessTest, OdometryDriftsWhileTheTruthDoesNotAndTheSeedDecides) {
   EXPECT_GT(truth, 345.0);
   // Same seed, same ticks: the same poses, bit for bit; another seed: other poses.
   ASSERT_EQ(a.odometry.size(), b.odometry.size());
-  EXPECT_EQ(a.odometry.back().pose().pose().orientation().z(), b.odometry.back().pose().pose().orientation().z());
-  EXPECT_EQ(a.truth.back().pose().pose().orientation().z(), b.truth.back().pose().pose().orientation().z());
-  EXPECT_NE(a.odometry.back().pose().pose().orientation().z(), c.odometry.back().pose().pose().orientation().z());
+  EXPECT_EQ(a.odometry.back().pose().pose().orientation().z(),
+            b.odometry.back().pose().pose().orientation().z());
+  EXPECT_EQ(a.truth.back().pose().pose().orientation().z(),
+            b.truth.back().pose().pose().orientation().z());
+  EXPECT_NE(a.odometry.back().pose().pose().orientation().z(),
+            c.odometry.back().pose().pose().orientation().z());
 }
 
 // The wall-clock time at which the true pose stopped turning after wall_ns.
@@ -217,7 +226,8 @@ TEST(BaseProcessTest, KillingTheCommanderStopsTheBaseWithinTheWatchdogTime) {
   Process base("evoloop-base", {"--robot-id", "r1", "--log-level", "warn"});
   dds::Participant p(dds::ResolveParticipantOptions({}, "test"));
   BaseObserver observer(p);
-  Process commander("evoloop-episode", {"--robot-id", "r1", "--id", "e", "--turns", "5", "--speed", "1.0"});
+  Process commander("evoloop-episode",
+                    {"--robot-id", "r1", "--id", "e", "--turns", "5", "--speed", "1.0"});
   // Wait until the robot turns at speed.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   bool turning = false;
@@ -247,8 +257,10 @@ TEST(BaseProcessTest, EstopAbortsTheEpisodeAndBadCommandsAreDropped) {
   Process base("evoloop-base", {"--robot-id", "r1", "--log-level", "error"});
   dds::Participant p(dds::ResolveParticipantOptions({}, "test"));
   BaseObserver observer(p);
-  dds::Writer<std_msgs::msg::BoolPubSubType> estop(p, EVOLOOP_TOPIC_ESTOP, dds::QosPreset::kCommand);
-  dds::Writer<geometry_msgs::msg::TwistPubSubType> cmd_vel(p, EVOLOOP_TOPIC_CMD_VEL, dds::QosPreset::kCommand);
+  dds::Writer<std_msgs::msg::BoolPubSubType> estop(p, EVOLOOP_TOPIC_ESTOP,
+                                                   dds::QosPreset::kCommand);
+  dds::Writer<geometry_msgs::msg::TwistPubSubType> cmd_vel(p, EVOLOOP_TOPIC_CMD_VEL,
+                                                           dds::QosPreset::kCommand);
   ASSERT_TRUE(cmd_vel.WaitForReaders(1, milliseconds(10000)));
   ASSERT_TRUE(estop.WaitForReaders(1, milliseconds(10000)));
 
@@ -263,7 +275,8 @@ TEST(BaseProcessTest, EstopAbortsTheEpisodeAndBadCommandsAreDropped) {
   EXPECT_EQ(base.Wait(milliseconds(0)), -1) << "the base must keep running";
   EXPECT_EQ(observer.truth().back().twist().twist().angular().z(), 0.0);
 
-  Process commander("evoloop-episode", {"--robot-id", "r1", "--id", "s", "--turns", "5", "--speed", "1.0"});
+  Process commander("evoloop-episode",
+                    {"--robot-id", "r1", "--id", "s", "--turns", "5", "--speed", "1.0"});
   bool turning = false;
   for (int i = 0; i < 1000 && !turning; ++i) {
     std::this_thread::sleep_for(milliseconds(20));

@@ -1,0 +1,39 @@
+#include "participants/sensor/lockstep.h"
+
+#include "participants/common/qos.h"
+#include "participants/common/ros_time.h"
+
+namespace evoloop {
+
+LockstepGate::LockstepGate(dds::Participant& participant, const std::string& ack_topic)
+    : acks_(participant, ack_topic, dds::QosPreset::kSensorStream,
+            {[this](const evoloop_msgs::msg::SlamInfo& info, const dds::WriterId&) {
+               std::lock_guard<std::mutex> lock(mutex_);
+               newest_ack_ns_ = std::max(newest_ack_ns_, ToNanoseconds(info.header().stamp()));
+               answered_.notify_all();
+             },
+             {}}) {}
+
+bool LockstepGate::WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout,
+                              ShutdownSignal& shutdown) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (newest_ack_ns_ < stamp_ns) {
+    if (shutdown.Requested() || std::chrono::steady_clock::now() >= deadline) return false;
+    answered_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+bool LockstepGate::WaitForConsumer(std::chrono::milliseconds timeout, ShutdownSignal& shutdown) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (acks_.MatchedWriters() == 0) {
+    if (shutdown.WaitFor(std::chrono::milliseconds(20)) ||
+        std::chrono::steady_clock::now() >= deadline) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace evoloop

@@ -1,0 +1,39 @@
+#ifndef EVOLOOP_PARTICIPANTS_SENSOR_LOCKSTEP_H_
+#define EVOLOOP_PARTICIPANTS_SENSOR_LOCKSTEP_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+#include "evoloop_msgsPubSubTypes.h"
+#include "participants/common/participant.h"
+#include "participants/common/reader.h"
+#include "participants/common/shutdown.h"
+
+namespace evoloop {
+
+// Lockstep with the consumer of the frames: the next frame goes out only once the consumer has
+// answered the last one on its info topic (rt/slam/info: one SlamInfo per frame, stamped with
+// the frame's stamp). Frame stamps only grow, so the newest answered stamp is all it keeps.
+class LockstepGate {
+ public:
+  LockstepGate(dds::Participant& participant, const std::string& ack_topic);
+
+  // Waits until a consumer has answered the frame stamped stamp_ns. False on timeout or
+  // shutdown.
+  bool WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout, ShutdownSignal& shutdown);
+  // Waits until a consumer publishes on the ack topic at all.
+  bool WaitForConsumer(std::chrono::milliseconds timeout, ShutdownSignal& shutdown);
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable answered_;
+  int64_t newest_ack_ns_ = INT64_MIN;
+  dds::Reader<evoloop_msgs::msg::SlamInfoPubSubType> acks_;
+};
+
+}  // namespace evoloop
+
+#endif  // EVOLOOP_PARTICIPANTS_SENSOR_LOCKSTEP_H_
