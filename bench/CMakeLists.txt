@@ -5,9 +5,6 @@ if(TARGET evoloop_sim)
     PRIVATE evoloop_sim benchmark::benchmark evoloop_warnings)
 endif()
 
-# Other libraries bring their benchmarks as fragments bench/<name>.cmake, included here.
-file(GLOB fragments CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(SORT fragments)
-foreach(fragment IN LISTS fragments)
-  include(${fragment})
-endforeach()
+# The SLAM benchmarks.
+include(${CMAKE_CURRENT_SOURCE_DIR}/slam.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)

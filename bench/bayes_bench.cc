@@ -1,0 +1,76 @@
+// One Bayes-filter update (transition matrix built in full from the graph, prior, posterior)
+// for working memories of 250 to 2000 places on a chain, with RTAB-Map's 10 STM nodes after it.
+// Run: build/bin/evoloop_bayes_bench
+#include <benchmark/benchmark.h>
+
+#include <map>
+
+#include "slam/bayes_filter.h"
+#include "slam/likelihood.h"
+#include "slam/neighbors.h"
+
+namespace evoloop::slam {
+namespace {
+
+constexpr int kStmSize = 10;
+
+NodeGraph Chain(int wm) {
+  NodeGraph graph;
+  for (int id = 1; id <= wm + kStmSize; ++id) {
+    graph.AddNode(id, /*in_stm=*/id > wm);
+    if (id > 1) graph.AddLink(id - 1, id, GraphLinkType::kNeighbor);
+  }
+  return graph;
+}
+
+std::map<int, double> Likelihood(const NodeGraph& graph) {
+  std::map<int, double> raw;
+  for (int id : graph.CandidateIds()) raw[id] = 0.02 + 0.004 * ((id * 37) % 7);
+  raw[graph.CandidateIds().size() / 3] = 0.15;
+  return AdjustLikelihood(raw, VirtualPlaceLikelihoodMode::kMeanOverStdDev);
+}
+
+void BM_PosteriorUpdate(benchmark::State& state) {
+  const NodeGraph graph = Chain(static_cast<int>(state.range(0)));
+  const std::map<int, double> likelihood = Likelihood(graph);
+  BayesFilter filter;
+  filter.Update(likelihood, graph);  // past the first-frame special case
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(filter.Update(likelihood, graph));
+  }
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_PosteriorUpdate)
+    ->Arg(250)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity(benchmark::oN);
+
+// A robot going round a loop of 60 nodes (the paper's turn in place at 1 Hz, 180 nodes for an
+// episode of 3 turns): every third node closed a loop with the node one round earlier. Loop
+// closures chain the rounds at margin 0, so a column reaches every round: columns, and the
+// update, grow with the number of rounds as well (RTAB-Map's kernel, not this implementation).
+void BM_PosteriorUpdateRoundALoop(benchmark::State& state) {
+  NodeGraph graph = Chain(static_cast<int>(state.range(0)));
+  for (int id = 61; id <= state.range(0) + kStmSize; id += 3) {
+    graph.AddLink(id, id - 60, GraphLinkType::kLoopClosure);
+  }
+  const std::map<int, double> likelihood = Likelihood(graph);
+  BayesFilter filter;
+  filter.Update(likelihood, graph);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(filter.Update(likelihood, graph));
+  }
+}
+BENCHMARK(BM_PosteriorUpdateRoundALoop)
+    ->Arg(180)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace evoloop::slam
+
+BENCHMARK_MAIN();

@@ -1,0 +1,26 @@
+#ifndef EVOLOOP_PARTICIPANTS_SLAM_OFFLINE_H_
+#define EVOLOOP_PARTICIPANTS_SLAM_OFFLINE_H_
+
+#include <string>
+
+#include "slam/parameters.h"
+
+namespace evoloop {
+
+struct OfflineOptions {
+  std::string source;  // tum:DIR or images:DIR
+  std::string out;     // JSON lines, one per frame
+  std::string gt;      // TUM-format poses (t tx ty tz qx qy qz qw); empty: the source's own
+  double max_view_angle_deg = 20.0;  // a loop closure is correct within this angle ...
+  double max_distance_m = 1.0;       // ... and this distance between the two true camera poses
+  size_t start = 0, end = 0;
+};
+
+// `evoloop-slam offline`: runs the loop-closure detector over a recorded sequence as fast as it
+// goes, as rtabmap-console does; writes one JSON line per frame and prints a one-line summary
+// (with precision and recall where ground truth exists). Returns the exit code.
+int RunOffline(const OfflineOptions& options, const slam::Parameters& parameters);
+
+}  // namespace evoloop
+
+#endif  // EVOLOOP_PARTICIPANTS_SLAM_OFFLINE_H_

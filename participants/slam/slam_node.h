@@ -1,0 +1,88 @@
+#ifndef EVOLOOP_PARTICIPANTS_SLAM_SLAM_NODE_H_
+#define EVOLOOP_PARTICIPANTS_SLAM_SLAM_NODE_H_
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "evoloop_msgsPubSubTypes.h"
+#include "nav_msgsPubSubTypes.h"
+#include "participants/common/participant.h"
+#include "participants/common/reader.h"
+#include "participants/common/shutdown.h"
+#include "participants/common/writer.h"
+#include "sensor_msgsPubSubTypes.h"
+#include "slam/loop_closure_detector.h"
+#include "slam/parameters.h"
+
+namespace evoloop {
+
+struct SlamNodeOptions {
+  std::string robot_id = "robot";
+  std::string map_dir;  // non-empty: write the map (PCD, PLY, occupancy) there at shutdown
+  // base_link -> camera optical frame: the Kinect on a Turtlebot 2, 0.10 m ahead, 0.42 m up.
+  Eigen::Vector3d camera_position{0.10, 0.0, 0.42};
+  double depth_wait_s = 0.2;  // how long an rgb frame waits for its depth image
+};
+
+// evoloop-slam's DDS side: pairs rgb, depth and camera info by stamp, takes the odometry pose
+// at the frame's stamp, runs the detector on a worker thread and publishes one rt/slam/info per
+// frame (bad frames too, marked so). Malformed frames are dropped and counted, never fatal.
+class SlamNode {
+ public:
+  SlamNode(dds::Participant& participant, const slam::Parameters& parameters,
+           const SlamNodeOptions& options);
+  ~SlamNode();
+
+  // Processes frames until shutdown.
+  void Spin(ShutdownSignal& shutdown);
+
+  // The evaluation protocol's hooks: a new parameter set (refused as a whole when invalid, the
+  // previous set staying in force) and a memory reset.
+  slam::Status ApplyParameters(const slam::KeyValues& values);
+  void ResetMemory();
+
+ private:
+  struct PendingFrame {
+    int64_t stamp_ns = 0;
+    sensor_msgs::msg::Image rgb;
+    std::chrono::steady_clock::time_point arrived;
+  };
+  void ProcessReady(ShutdownSignal& shutdown);
+  void ProcessFrame(PendingFrame& pending, const std::optional<sensor_msgs::msg::Image>& depth,
+                    const std::optional<sensor_msgs::msg::CameraInfo>& info);
+  void PublishInfo(int64_t stamp_ns, const slam::FrameResult& result,
+                   const std::string& bad_reason);
+  std::optional<Eigen::Isometry3d> CameraPoseAt(int64_t stamp_ns);
+
+  SlamNodeOptions options_;
+  // Declared before the readers: their callbacks use these.
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::deque<PendingFrame> pending_;
+  std::map<int64_t, sensor_msgs::msg::Image> depth_;
+  std::map<int64_t, sensor_msgs::msg::CameraInfo> info_;
+  std::optional<sensor_msgs::msg::CameraInfo> last_info_;
+  std::map<int64_t, Eigen::Isometry3d> odometry_;  // base pose by stamp, recent ones
+  std::mutex detector_mutex_;
+  slam::Parameters parameters_;
+  slam::LoopClosureDetector detector_;
+  uint32_t frame_index_ = 0;
+  uint32_t frames_dropped_ = 0;
+
+  dds::Writer<evoloop_msgs::msg::SlamInfoPubSubType> info_writer_;
+  dds::Reader<sensor_msgs::msg::ImagePubSubType> rgb_reader_;
+  dds::Reader<sensor_msgs::msg::ImagePubSubType> depth_reader_;
+  dds::Reader<sensor_msgs::msg::CameraInfoPubSubType> info_reader_;
+  dds::Reader<nav_msgs::msg::OdometryPubSubType> odom_reader_;
+};
+
+}  // namespace evoloop
+
+#endif  // EVOLOOP_PARTICIPANTS_SLAM_SLAM_NODE_H_

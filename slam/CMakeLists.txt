@@ -1,0 +1,19 @@
+# The SLAM library: RTAB-Map's appearance-based loop closure, with no DDS inside.
+add_library(evoloop_slam STATIC)
+target_include_directories(evoloop_slam PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evoloop_slam PRIVATE evoloop_warnings)
+
+# Parameters and the Bayes filter (likelihood normalization, graph distances, transitions).
+target_sources(evoloop_slam PRIVATE
+  bayes_filter.cc
+  likelihood.cc
+  loop_closure_detector.cc
+  loop_closure_judge.cc
+  memory.cc
+  neighbors.cc
+  parameters.cc
+  transition_model.cc)
+
+# The vision (features, vocabulary, verification) and graph/map parts, each a target_sources() block.
+include(${CMAKE_CURRENT_SOURCE_DIR}/graph_map.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)

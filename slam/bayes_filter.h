@@ -1,0 +1,74 @@
+#ifndef EVOLOOP_SLAM_BAYES_FILTER_H_
+#define EVOLOOP_SLAM_BAYES_FILTER_H_
+
+#include <map>
+#include <vector>
+
+#include "slam/likelihood.h"
+#include "slam/neighbors.h"
+#include "slam/parameters.h"
+#include "slam/transition_model.h"
+
+namespace evoloop::slam {
+
+struct BayesFilterOptions {
+  PredictionLc prediction_lc = kDefaultPredictionLc;  // Bayes/PredictionLC
+  double virtual_place_prior = 0.9;                   // Bayes/VirtualPlacePriorThr
+  // true: the first posterior is 1 for every state, as RTAB-Map starts (spec 4.1, 13);
+  // false: it starts certain of the virtual place (Evoloop/UniformFirstPosterior).
+  bool uniform_first_posterior = true;
+};
+
+BayesFilterOptions BayesFilterOptionsFrom(const Parameters& parameters);
+
+// RTAB-Map's discrete Bayes filter over the virtual place (-1) and the places in working
+// memory (spec 4): p(S_t | L^t) = eta L_t(S_t) sum_j P[S_t][j] p(S_t-1 = j). The transition
+// matrix is built in full from the graph on every update (the exact update; RTAB-Map's
+// incremental one can miss new links between old nodes), in sparse columns so that an update
+// costs time linear in the number of places.
+class BayesFilter {
+ public:
+  // Throws std::invalid_argument for a curve or prior outside [0, 1].
+  explicit BayesFilter(const BayesFilterOptions& options = {});
+
+  // One frame. likelihood: the adjusted likelihood (AdjustLikelihood) of every state, VP
+  // included: its keys are the states, the places being WM nodes of `graph` that are not
+  // intermediate. A place new to the filter (from STM, or retrieved from LTM) starts at 0 and
+  // gets its prior from its neighbours; a place gone from the likelihood leaves with its
+  // mass. Returns the posterior over the same states, summing to 1 (left as is in the
+  // degenerate case where every state has probability 0). Throws std::invalid_argument for a
+  // likelihood without VP, with a negative or non-finite value, or with a place the graph
+  // does not hold as a candidate; the filter is then unchanged.
+  const std::map<int, double>& Update(const std::map<int, double>& likelihood,
+                                      const NodeGraph& graph);
+
+  // Forgets the posterior (a new map, or a memory reset): the next update starts afresh.
+  void Reset() { posterior_.clear(); }
+
+  const std::map<int, double>& posterior() const { return posterior_; }
+  // The transition matrix of the last update.
+  const TransitionMatrix& transition() const { return transition_; }
+  const TransitionModel& model() const { return model_; }
+
+ private:
+  TransitionModel model_;
+  bool uniform_first_posterior_;
+  std::map<int, double> posterior_;
+  TransitionMatrix transition_;
+  NeighborSearch search_;
+  std::vector<int> ids_;
+  std::vector<double> previous_;
+  std::vector<double> prior_;
+};
+
+// The hypothesis value H = 1 - p(VP): the summed probability of a loop closure, which RTAB-Map
+// compares with Rtabmap/LoopThr. 0 for an empty posterior.
+double HypothesisValue(const std::map<int, double>& posterior);
+
+// The place with the highest posterior (ties go to the larger, more recent id); 0 when no
+// place has a positive probability.
+int HighestHypothesisId(const std::map<int, double>& posterior);
+
+}  // namespace evoloop::slam
+
+#endif  // EVOLOOP_SLAM_BAYES_FILTER_H_

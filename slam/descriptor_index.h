@@ -1,0 +1,87 @@
+// Nearest-neighbour search over binary descriptors for the visual vocabulary: exact brute force,
+// or multi-index hashing (Norouzi et al., CVPR 2012) that stays fast at hundreds of thousands of
+// words. Both are deterministic: results depend only on what was added and removed, never on
+// a random seed, and ties go to the lower id (as RTAB-Map's brute-force row order does).
+#ifndef EVOLOOP_SLAM_DESCRIPTOR_INDEX_H_
+#define EVOLOOP_SLAM_DESCRIPTOR_INDEX_H_
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "slam/binary_descriptor.h"
+
+namespace evoloop::slam {
+
+enum class SearchStrategy {
+  kBruteForce,         // exact (RTAB-Map's Kp/NNStrategy 3)
+  kMultiIndexHashing,  // approximate; exact within (probe_radius + 1) * 16 - 1 bits
+};
+
+struct DescriptorIndexOptions {
+  SearchStrategy strategy = SearchStrategy::kMultiIndexHashing;
+  // Bits flipped per 16-bit substring when probing the hash tables. Every stored descriptor
+  // within (probe_radius + 1) * 16 - 1 bits of the query is found; farther ones usually are.
+  // 1 probes 17 buckets per table, 2 probes 137.
+  int probe_radius = 1;
+  // Descriptors added since the last table build are scanned linearly. The tables are rebuilt
+  // when more than a quarter of the indexed count (at least 1024) wait, or max_unindexed.
+  size_t max_unindexed = 4096;
+};
+
+struct Neighbor {
+  int id = 0;
+  int distance = 0;
+};
+
+// Up to two neighbours, nearest first.
+struct NearestTwo {
+  std::array<Neighbor, 2> neighbors;
+  int count = 0;
+};
+
+// Not thread-safe for writes; Search() may run concurrently with other Search() calls.
+class DescriptorIndex {
+ public:
+  explicit DescriptorIndex(const DescriptorIndexOptions& options = {});
+
+  // Throws std::invalid_argument when `id` is already stored.
+  void Add(int id, const Descriptor& descriptor);
+  // False when `id` is not stored.
+  bool Remove(int id);
+  bool Contains(int id) const { return slot_of_.count(id) != 0; }
+  size_t size() const { return slot_of_.size(); }
+  const DescriptorIndexOptions& options() const { return options_; }
+
+  // The two stored descriptors nearest to `query` by Hamming distance, ties to the lower id.
+  NearestTwo Search(const Descriptor& query) const;
+  // The same for many queries (reuses its buffers).
+  std::vector<NearestTwo> Search(const std::vector<Descriptor>& queries) const;
+
+ private:
+  using Code = std::array<uint64_t, 4>;
+  static constexpr int kTables = 16;  // 16 substrings of 16 bits
+  static constexpr size_t kBuckets = size_t{1} << 16;
+
+  void Rebuild();
+  void Compact();
+  NearestTwo Search(const Descriptor& query, std::vector<uint32_t>* candidates) const;
+
+  DescriptorIndexOptions options_;
+  std::vector<Code> codes_;     // by slot
+  std::vector<int> ids_;        // by slot
+  std::vector<uint8_t> alive_;  // by slot; 0 once removed
+  std::unordered_map<int, uint32_t> slot_of_;
+  size_t dead_ = 0;              // removed slots not compacted yet
+  size_t built_ = 0;             // slots [0, built_) are in the hash tables
+  std::vector<uint16_t> masks_;  // probe masks: every 16-bit value with <= probe_radius bits
+  // Per table: bucket start offsets (kBuckets + 1) and the slots, bucket by bucket.
+  std::vector<uint32_t> offsets_;
+  std::vector<uint32_t> entries_;
+};
+
+}  // namespace evoloop::slam
+
+#endif  // EVOLOOP_SLAM_DESCRIPTOR_INDEX_H_

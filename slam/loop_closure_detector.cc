@@ -1,0 +1,294 @@
+#include "slam/loop_closure_detector.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "slam/likelihood.h"
+#include "slam/verification.h"
+
+namespace evoloop::slam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool RgbdMode(const Parameters& p, const camera::RgbdFrame& frame) {
+  return p.rgbd.enabled && frame.has_depth();
+}
+
+FeatureOptions FeatureOptionsFrom(const Parameters& p, bool rgbd) {
+  FeatureOptions o;
+  o.max_words = p.kp.max_features;
+  o.max_features = p.vis.max_features;
+  // RTAB-Map extracts the larger registration budget only when the frame has a pose (RGB-D).
+  o.keep_registration_features = rgbd;
+  o.depth_as_mask = rgbd;
+  o.gftt_quality_level = p.gftt.quality_level;
+  o.gftt_min_distance = p.gftt.min_distance;
+  o.gftt_block_size = p.gftt.block_size;
+  return o;
+}
+
+MemoryOptions MemoryOptionsFrom(const Parameters& p) {
+  MemoryOptions o;
+  o.stm_size = p.mem.stm_size;
+  o.rehearsal_similarity = p.mem.rehearsal_similarity;
+  o.linear_update = p.rgbd.linear_update;
+  o.angular_update = p.rgbd.angular_update;
+  o.memory_thr = p.rtabmap.memory_thr;
+  o.recent_wm_ratio = p.mem.recent_wm_ratio;
+  return o;
+}
+
+VocabularyOptions VocabularyOptionsFrom(const Parameters& p) {
+  VocabularyOptions o;
+  o.nndr_ratio = static_cast<float>(p.kp.nndr_ratio);
+  return o;
+}
+
+// The largest translation (m) and rotation (rad) about one axis between two poses.
+std::pair<double, double> Motion(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  const Eigen::Isometry3d delta = a.inverse() * b;
+  const Eigen::AngleAxisd rotation(delta.rotation());
+  return {delta.translation().cwiseAbs().maxCoeff(), std::abs(rotation.angle())};
+}
+
+}  // namespace
+
+const char* RejectionName(Rejection rejection) {
+  switch (rejection) {
+    case Rejection::kNone:
+      return "none";
+    case Rejection::kNotProcessed:
+      return "not_processed";
+    case Rejection::kBadFrame:
+      return "bad_frame";
+    case Rejection::kBadSignature:
+      return "bad_signature";
+    case Rejection::kNoCandidates:
+      return "no_candidates";
+    case Rejection::kBelowThreshold:
+      return "below_threshold";
+    case Rejection::kLoopRatio:
+      return "loop_ratio";
+    case Rejection::kNotEnoughInliers:
+      return "not_enough_inliers";
+    case Rejection::kRegistrationFailed:
+      return "registration_failed";
+    case Rejection::kGraphError:
+      return "graph_error";
+  }
+  return "unknown";
+}
+
+LoopClosureDetector::LoopClosureDetector(const Parameters& parameters) {
+  SetParameters(parameters);
+}
+
+void LoopClosureDetector::SetParameters(const Parameters& parameters) {
+  Validate(parameters);  // throws; nothing changed yet
+  parameters_ = parameters;
+  Reset();
+}
+
+void LoopClosureDetector::Reset() {
+  memory_ =
+      std::make_unique<Memory>(MemoryOptionsFrom(parameters_), VocabularyOptionsFrom(parameters_));
+  filter_ = std::make_unique<BayesFilter>(BayesFilterOptionsFrom(parameters_));
+  graph_ = PoseGraph();
+  last_processed_ns_ = INT64_MIN;
+  previous_hypothesis_ = 0.0;
+  loop_closures_ = 0;
+}
+
+FrameResult LoopClosureDetector::Process(const camera::RgbdFrame& frame,
+                                         const std::optional<Eigen::Isometry3d>& odometry_pose) {
+  const auto start = Clock::now();
+  FrameResult result;
+  const double rate = parameters_.rtabmap.detection_rate;
+  // Half a millisecond of slack: stamps of a 1 Hz stream are rarely exactly 1 s apart.
+  const int64_t period_ns = rate > 0 ? static_cast<int64_t>(1e9 / rate) - 500'000 : 0;
+  if (last_processed_ns_ != INT64_MIN && frame.stamp_ns - last_processed_ns_ < period_ns) {
+    result.rejection = Rejection::kNotProcessed;
+  } else {
+    last_processed_ns_ = frame.stamp_ns;
+    result.processed = true;
+    const bool rgbd = RgbdMode(parameters_, frame);
+    auto stage = Clock::now();
+    FrameFeatures features = ExtractFeatures(frame, FeatureOptionsFrom(parameters_, rgbd));
+    result.times.features_ms = MsSince(stage);
+    result.words = features.word_count;
+
+    stage = Clock::now();
+    const std::optional<Eigen::Isometry3d> pose = rgbd ? odometry_pose : std::nullopt;
+    const int previous = memory_->last_id();
+    const Node* previous_node = memory_->Find(previous);
+    const bool previous_had_closure = previous_node != nullptr && previous_node->has_loop_closure;
+    // RGB-D: a frame that barely moved is processed once and deleted unless it closes a loop.
+    bool small_displacement = false;
+    if (pose && previous_node != nullptr && previous_node->pose) {
+      const auto [linear, angular] = Motion(*previous_node->pose, *pose);
+      small_displacement =
+          linear < parameters_.rgbd.linear_update && angular < parameters_.rgbd.angular_update;
+    }
+    const int id = memory_->Add(std::move(features), frame.stamp_ns, pose, frame.ground_truth);
+    int survivor = id;
+    const Rehearsal rehearsal = memory_->Rehearse(&survivor);
+    memory_->UpdateStm();
+    result.times.quantization_ms = MsSince(stage);
+    if (rehearsal != Rehearsal::kMerged && pose) {
+      graph_.AddNode(id, *pose);
+      if (graph_.HasNode(previous)) {
+        graph_.AddNeighborLink(previous, id,
+                               graph_.odometry_poses().at(previous).inverse() * *pose);
+      }
+    }
+    result.ref_id = survivor;
+    if (small_displacement && previous_had_closure) {
+      result.rejection = Rejection::kNotProcessed;
+      result.detail = "small displacement after a loop closure";
+    } else {
+      Detect(survivor, &result);
+    }
+    if (small_displacement && result.loop_closure_id == 0 && rehearsal != Rehearsal::kMerged) {
+      memory_->Remove(id);
+      if (graph_.HasNode(id)) graph_.RemoveNode(id);
+      result.ref_id = 0;
+    }
+    memory_->TransferToLtm(result.loop_closure_id);
+  }
+  result.wm_size = memory_->wm_size();
+  result.stm_size = memory_->stm_size();
+  result.dictionary_size = memory_->vocabulary().size();
+  result.times.total_ms = MsSince(start);
+  return result;
+}
+
+void LoopClosureDetector::Detect(int node_id, FrameResult* result) {
+  const Node& node = memory_->Get(node_id);
+  if (node.bad()) {
+    result->rejection = Rejection::kBadSignature;
+    result->detail = "no visual word in the frame";
+    previous_hypothesis_ = 0.0;
+    return;
+  }
+  const std::set<int> candidates = memory_->Candidates();
+  if (candidates.empty()) {
+    result->rejection = Rejection::kNoCandidates;
+    result->detail = "working memory is empty";
+    previous_hypothesis_ = 0.0;
+    return;
+  }
+  auto stage = Clock::now();
+  std::map<int, double> raw;
+  if (parameters_.kp.tf_idf_likelihood_used) {
+    std::vector<int> query;
+    for (int w : node.words) {
+      if (w > 0) query.push_back(w);
+    }
+    std::sort(query.begin(), query.end());
+    query.erase(std::unique(query.begin(), query.end()), query.end());
+    std::map<int, size_t> entries;
+    for (int id : candidates) entries[id] = memory_->Get(id).words.size();
+    for (const auto& [id, score] :
+         memory_->vocabulary().RawLikelihood(query, candidates, memory_->in_ram(), entries)) {
+      raw[id] = score;
+    }
+  } else {
+    for (int id : candidates) raw[id] = Similarity(node.words, memory_->Get(id).words);
+  }
+  const std::map<int, double> likelihood = AdjustLikelihood(
+      raw, VirtualPlaceLikelihoodModeFromRatio(parameters_.rtabmap.virtual_place_likelihood_ratio));
+  result->times.likelihood_ms = MsSince(stage);
+
+  stage = Clock::now();
+  const std::map<int, double>& posterior = filter_->Update(likelihood, memory_->graph());
+  const double h = HypothesisValue(posterior);
+  const int best = HighestHypothesisId(posterior);
+  result->times.posterior_ms = MsSince(stage);
+  for (const auto& [id, p] : posterior) {
+    if (id != kVirtualPlaceId) result->posterior[id] = p;
+  }
+  result->hypothesis_value = h;
+  result->highest_hypothesis_id = best;
+
+  // Acceptance (spec 5.2).
+  const double thr = parameters_.rtabmap.loop_thr;
+  const double ratio = parameters_.rtabmap.loop_ratio;
+  std::ostringstream why;
+  Rejection rejection = Rejection::kNone;
+  if (best == 0 || h < thr) {
+    rejection = Rejection::kBelowThreshold;
+    why << "hypothesis " << h << " < Rtabmap/LoopThr " << thr;
+  } else if (posterior.size() <= 2 && thr > 0) {
+    rejection = Rejection::kLoopRatio;
+    why << "single hypothesis";
+  } else if (ratio > 0 && (previous_hypothesis_ == 0.0 || h < ratio * previous_hypothesis_)) {
+    rejection = Rejection::kLoopRatio;
+    why << "hypothesis " << h << " < Rtabmap/LoopRatio x previous " << previous_hypothesis_;
+  }
+  previous_hypothesis_ = h;
+  if (rejection != Rejection::kNone) {
+    result->rejection = rejection;
+    result->detail = why.str();
+    return;
+  }
+  result->hypothesis_accepted = true;
+  if (Verify(best, node_id, result)) {
+    memory_->AddLoopClosure(best, node_id);
+    result->loop_closure_id = best;
+    result->rejection = Rejection::kNone;
+    ++loop_closures_;
+  }
+}
+
+bool LoopClosureDetector::Verify(int old_id, int new_id, FrameResult* result) {
+  const Node& old_node = memory_->Get(old_id);
+  const Node& new_node = memory_->Get(new_id);
+  // PnP needs the old frame's 3D points; without depth only the appearance check is possible.
+  const bool rgbd = parameters_.rgbd.enabled &&
+                    std::any_of(old_node.features.points.begin(), old_node.features.points.end(),
+                                [](const Point3& p) { return p.valid(); });
+  if (!rgbd && !parameters_.evoloop.appearance_verification)
+    return true;  // RTAB-Map appearance mode
+  auto stage = Clock::now();
+  VerificationOptions options;
+  options.estimation = rgbd ? Estimation::kPnp : Estimation::kFundamental;
+  options.min_inliers =
+      rgbd ? parameters_.vis.min_inliers : parameters_.evoloop.appearance_min_inliers;
+  options.nndr = static_cast<float>(parameters_.vis.cor_nndr);
+  options.iterations = parameters_.vis.iterations;
+  options.reprojection_error = parameters_.vis.pnp_reproj_error;
+  const VerificationResult v = VerifyLoopClosure(old_node.features, new_node.features, options);
+  result->times.verification_ms = MsSince(stage);
+  result->visual_matches = v.matches;
+  result->inliers = v.inliers;
+  if (!v.accepted) {
+    result->rejection = v.matches < options.min_inliers ? Rejection::kRegistrationFailed
+                                                        : Rejection::kNotEnoughInliers;
+    result->detail = v.reason;
+    return false;
+  }
+  result->transform = v.transform;
+  if (!rgbd || !graph_.HasNode(old_id) || !graph_.HasNode(new_id)) return true;
+  stage = Clock::now();
+  OptimizationOptions optimization;
+  optimization.max_error_ratio = parameters_.rgbd.optimize_max_error;
+  const LoopClosureResult check = graph_.TryAddLoopClosure(
+      old_id, new_id, v.transform, InformationFromVariances(v.linear_variance, v.angular_variance),
+      optimization);
+  result->times.optimization_ms = MsSince(stage);
+  if (!check.accepted) {
+    result->rejection = Rejection::kGraphError;
+    result->detail = check.reason;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace evoloop::slam

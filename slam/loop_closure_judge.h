@@ -1,0 +1,48 @@
+#ifndef EVOLOOP_SLAM_LOOP_CLOSURE_JUDGE_H_
+#define EVOLOOP_SLAM_LOOP_CLOSURE_JUDGE_H_
+
+#include <map>
+
+#include "camera/rgbd_frame.h"
+
+namespace evoloop::slam {
+
+// How one frame fared against the true poses.
+struct JudgedFrame {
+  bool revisit =
+      false;  // an older node outside STM shows the same view: a loop closure was possible
+  bool closed = false;   // the detector accepted a loop closure
+  bool correct = false;  // ... and it shows the same view
+};
+
+struct JudgeTally {
+  int judged = 0, revisits = 0, true_positives = 0, false_positives = 0;
+  void Add(const JudgedFrame& f);
+  double precision() const;  // 1 when nothing was accepted
+  double recall() const;     // of the revisit frames, the share closed correctly
+};
+
+// Judges loop closures from the true camera poses: two frames show the same view when their
+// optical axes differ by at most max_view_angle and the cameras are at most max_distance apart.
+// In a 3-turn in-place rotation at 18 deg per frame, the revisit of a view lies within 9 deg.
+class LoopClosureJudge {
+ public:
+  LoopClosureJudge(double max_view_angle_deg, double max_distance_m, int stm_size);
+
+  bool SameView(const camera::Pose3& a, const camera::Pose3& b) const;
+  // Angle (rad) between the two optical axes.
+  static double ViewAngle(const camera::Pose3& a, const camera::Pose3& b);
+
+  // node: the frame's node; match: its loop closure (0 = none); true_poses: node -> true pose of
+  // every node so far (this one included).
+  JudgedFrame Judge(int node, int match, const std::map<int, camera::Pose3>& true_poses) const;
+
+ private:
+  double max_view_angle_;
+  double max_distance_;
+  int stm_size_;
+};
+
+}  // namespace evoloop::slam
+
+#endif  // EVOLOOP_SLAM_LOOP_CLOSURE_JUDGE_H_

@@ -1,0 +1,132 @@
+#include "slam/memory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace evoloop::slam {
+
+bool Node::bad() const {
+  return std::none_of(words.begin(), words.end(), [](int w) { return w > 0; });
+}
+
+Memory::Memory(const MemoryOptions& options, const VocabularyOptions& vocabulary)
+    : options_(options), vocabulary_(vocabulary) {}
+
+int Memory::Add(FrameFeatures features, int64_t stamp_ns, std::optional<Eigen::Isometry3d> pose,
+                std::optional<camera::Pose3> ground_truth) {
+  Node node;
+  node.id = ++last_id_;
+  node.stamp_ns = stamp_ns;
+  node.words = QuantizeFrame(vocabulary_, features, node.id);
+  node.features = std::move(features);
+  node.pose = pose;
+  node.ground_truth = ground_truth;
+  const int previous = stm_.empty() ? (wm_.empty() ? 0 : *wm_.rbegin()) : stm_.back();
+  graph_.AddNode(node.id, /*in_stm=*/true);
+  if (previous != 0) graph_.AddLink(previous, node.id, GraphLinkType::kNeighbor);
+  stm_.push_back(node.id);
+  nodes_.emplace(node.id, std::move(node));
+  return last_id_;
+}
+
+Rehearsal Memory::Rehearse(int* survivor) {
+  const int newest = stm_.back();
+  *survivor = newest;
+  if (stm_.size() < 2 || options_.rehearsal_similarity >= 1.0) return Rehearsal::kNone;
+  Node& current = nodes_.at(newest);
+  Node& previous = nodes_.at(stm_[stm_.size() - 2]);
+  if (current.bad()) return Rehearsal::kNone;
+  if (Similarity(current.words, previous.words) < options_.rehearsal_similarity)
+    return Rehearsal::kNone;
+  // RGB-D: "moving" when the odometry between the two exceeds RGBD/Linear|AngularUpdate on an
+  // axis; then only the weight is updated. Appearance-only (no pose) always merges.
+  bool moving = false;
+  if (current.pose && previous.pose) {
+    const Eigen::Isometry3d delta = previous.pose->inverse() * *current.pose;
+    const Eigen::Vector3d t = delta.translation();
+    const Eigen::Vector3d r = delta.rotation().eulerAngles(0, 1, 2);
+    auto wrapped = [](double a) { return std::abs(std::remainder(a, M_PI)); };
+    moving = t.cwiseAbs().maxCoeff() > options_.linear_update ||
+             std::max({wrapped(r.x()), wrapped(r.y()), wrapped(r.z())}) > options_.angular_update;
+  }
+  if (moving) {
+    previous.weight += std::max(current.weight, 0) + 1;
+    current.weight = 0;
+    return Rehearsal::kWeightUpdate;
+  }
+  // Full merge (Mem/RehearsalIdUpdatedToNewOne false): the old node survives.
+  previous.weight += current.weight + 1;
+  *survivor = previous.id;
+  Remove(newest);
+  return Rehearsal::kMerged;
+}
+
+void Memory::UpdateStm() {
+  while (static_cast<int>(stm_.size()) > options_.stm_size) {
+    const int oldest = stm_.front();
+    stm_.pop_front();
+    wm_.insert(oldest);
+    graph_.SetInStm(oldest, false);
+  }
+}
+
+void Memory::AddLoopClosure(int old_id, int new_id) {
+  graph_.AddLink(old_id, new_id, GraphLinkType::kLoopClosure);
+  Node& older = nodes_.at(old_id);
+  Node& newer = nodes_.at(new_id);
+  newer.weight += older.weight;
+  older.weight = 0;
+  newer.has_loop_closure = true;
+  last_loop_closure_id_ = std::max(old_id, new_id);
+}
+
+void Memory::Remove(int id) {
+  if (nodes_.erase(id) == 0) return;
+  vocabulary_.RemoveNode(id);
+  graph_.RemoveNode(id);
+  stm_.erase(std::remove(stm_.begin(), stm_.end(), id), stm_.end());
+  wm_.erase(id);
+}
+
+int Memory::TransferToLtm(int protected_id) {
+  if (options_.memory_thr <= 0) return 0;
+  int moved = 0;
+  while (static_cast<int>(wm_.size()) > options_.memory_thr) {
+    // Nodes newer than the last loop closure are immune while they are a recent minority.
+    const long recent =
+        std::count_if(wm_.begin(), wm_.end(), [&](int id) { return id >= last_loop_closure_id_; });
+    const bool protect_recent = last_loop_closure_id_ > 0 && recent > 1 &&
+                                recent < options_.recent_wm_ratio * static_cast<double>(wm_.size());
+    int victim = 0;
+    for (int id : wm_) {  // ascending: oldest first among equal weights
+      if (id == protected_id || id == last_loop_closure_id_ ||
+          (protect_recent && id >= last_loop_closure_id_))
+        continue;
+      if (victim == 0 || nodes_.at(id).weight < nodes_.at(victim).weight) victim = id;
+    }
+    if (victim == 0) break;
+    vocabulary_.RemoveNode(victim);
+    graph_.RemoveNode(victim);
+    wm_.erase(victim);
+    ltm_.emplace(victim, std::move(nodes_.at(victim)));
+    nodes_.erase(victim);
+    ++moved;
+  }
+  return moved;
+}
+
+const Node* Memory::Find(int id) const {
+  auto it = nodes_.find(id);
+  return it != nodes_.end() ? &it->second : nullptr;
+}
+
+const Node& Memory::Get(int id) const {
+  const Node* node = Find(id);
+  if (node == nullptr) throw std::out_of_range("no node " + std::to_string(id) + " in memory");
+  return *node;
+}
+
+std::set<int> Memory::Candidates() const { return std::set<int>(wm_.begin(), wm_.end()); }
+
+}  // namespace evoloop::slam

@@ -1,0 +1,107 @@
+#ifndef EVOLOOP_SLAM_MEMORY_H_
+#define EVOLOOP_SLAM_MEMORY_H_
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "camera/rgbd_frame.h"
+#include "slam/features.h"
+#include "slam/neighbors.h"
+#include "slam/vocabulary.h"
+
+namespace evoloop::slam {
+
+// One processed frame (RTAB-Map's signature).
+struct Node {
+  int id = 0;
+  int weight = 0;  // grows by rehearsal; orders transfers (spec 6.2, 6.5)
+  int64_t stamp_ns = 0;
+  std::vector<int> words;  // QuantizeFrame: word ids, then -1, -2, ... registration-only
+  FrameFeatures features;  // kept for geometric verification (Mem/RawDescriptorsKept)
+  std::optional<Eigen::Isometry3d> pose;  // camera pose from odometry (RGB-D mode)
+  std::optional<camera::Pose3> ground_truth;
+  bool has_loop_closure = false;
+
+  // A node without a single visual word is "bad" and never a candidate (spec 3.5).
+  bool bad() const;
+};
+
+struct MemoryOptions {
+  int stm_size = 10;                  // Mem/STMSize
+  double rehearsal_similarity = 0.6;  // Mem/RehearsalSimilarity
+  double linear_update = 0.1;         // RGBD/LinearUpdate (m): "moving" for rehearsal
+  double angular_update = 0.1;        // RGBD/AngularUpdate (rad)
+  int memory_thr = 0;                 // Rtabmap/MemoryThr: WM bound, 0 = none
+  double recent_wm_ratio = 0.2;       // Mem/RecentWmRatio
+};
+
+// What rehearsal did with the newest node (spec 6.2).
+enum class Rehearsal { kNone, kWeightUpdate, kMerged };
+
+// Short-term memory (the newest nodes, never candidates), working memory (the candidates) and
+// long-term memory (nodes transferred out when Rtabmap/MemoryThr bounds WM), with the visual
+// vocabulary and the graph the Bayes filter walks.
+class Memory {
+ public:
+  Memory(const MemoryOptions& options, const VocabularyOptions& vocabulary);
+
+  // Quantises the features into a new node in STM, linked to the previous node. Returns its id.
+  int Add(FrameFeatures features, int64_t stamp_ns, std::optional<Eigen::Isometry3d> pose,
+          std::optional<camera::Pose3> ground_truth);
+
+  // Rehearses the newest node with the previous one in STM. On a merge the newest node is
+  // removed and *survivor is the older one; otherwise *survivor is the newest node.
+  Rehearsal Rehearse(int* survivor);
+
+  // Moves the oldest STM nodes to WM while STM holds more than Mem/STMSize nodes.
+  void UpdateStm();
+
+  // Links old and new by loop closure: margin 0 for the filter; the newer takes the older's
+  // weight (spec 6.3).
+  void AddLoopClosure(int old_id, int new_id);
+
+  // Deletes a node everywhere (a small-displacement frame that found nothing).
+  void Remove(int id);
+
+  // Transfers WM nodes to LTM while WM exceeds Rtabmap/MemoryThr: lowest weight, then oldest;
+  // never the newest node's loop-closure partner, never nodes newer than the last loop closure
+  // while they are a recent minority (Mem/RecentWmRatio). Returns how many moved.
+  int TransferToLtm(int protected_id);
+
+  const Node* Find(int id) const;
+  const Node& Get(int id) const;
+  const NodeGraph& graph() const { return graph_; }
+  const Vocabulary& vocabulary() const { return vocabulary_; }
+
+  // The loop-closure candidates: every WM node, ascending (spec 1, step 3; bad ones score 0).
+  std::set<int> Candidates() const;
+  // Nodes in RAM (WM + STM), the N of tf-idf.
+  size_t in_ram() const { return wm_.size() + stm_.size(); }
+  size_t wm_size() const { return wm_.size(); }
+  size_t stm_size() const { return stm_.size(); }
+  size_t ltm_size() const { return ltm_.size(); }
+  int last_id() const { return last_id_; }
+  // All nodes in RAM, by id.
+  const std::map<int, Node>& nodes() const { return nodes_; }
+
+ private:
+  MemoryOptions options_;
+  Vocabulary vocabulary_;
+  NodeGraph graph_;
+  std::map<int, Node> nodes_;  // WM and STM
+  std::map<int, Node> ltm_;    // transferred out
+  std::deque<int> stm_;        // oldest first
+  std::set<int> wm_;
+  int last_id_ = 0;
+  int last_loop_closure_id_ = 0;
+};
+
+}  // namespace evoloop::slam
+
+#endif  // EVOLOOP_SLAM_MEMORY_H_
