@@ -7,3 +7,6 @@ evoloop_add_gtest(slam_bayes_filter_test bayes_filter_test.cc LIBS evoloop_slam)
 # The vision and graph/map tests.
 include(${CMAKE_CURRENT_SOURCE_DIR}/graph_map_tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision_tests.cmake)
+
+# The whole detector on real and rendered sequences, against RTAB-Map's results.
+evoloop_add_gtest(slam_detector_test detector_test.cc LIBS evoloop_slam evoloop_camera opencv_core opencv_imgcodecs)
