@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Starts the robot side of evoloop on this host: the base controller and the camera (and the
-# SLAM once it exists), all on one DDS domain. Stops them all on Ctrl-C, or when one of them ends.
+# Starts the robot side of evoloop on this host: the base controller, the camera and the SLAM,
+# all on one DDS domain. Stops them all on Ctrl-C, or when one of them ends.
 #
 # usage: launch_scripts/robot.sh --sim [--lockstep] [options]
 #        launch_scripts/robot.sh --backend tum:DIR|images:DIR|freenect [options]
@@ -11,6 +11,7 @@
 #   --preset P          sim world: easy, lab (default) or hard
 #   --world FILE        sim world file; --textures DIR: poster images; --seed N
 #   --rate HZ           camera rate (sim default 30)
+#   --params FILE       SLAM parameters (RTAB-Map ini); --slam-arg ARG passes one more argument
 #   --domain ID, --profile FILE, --localhost   DDS settings, passed to every participant
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -20,6 +21,7 @@ backend=""
 lockstep=0
 robot_id=robot
 sensor_args=()
+slam_args=()
 dds_args=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -29,8 +31,10 @@ while [ $# -gt 0 ]; do
     --robot-id) robot_id=${2:?}; shift 2 ;;
     --preset|--world|--textures|--seed|--rate) sensor_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --domain|--profile) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --params) slam_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --slam-arg) slam_args+=("${2:?--slam-arg needs a value}"); shift 2 ;;
     --localhost) dds_args+=("$1"); shift ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "robot.sh: error: unknown option '$1' (see launch_scripts/robot.sh --help)" >&2; exit 2 ;;
   esac
 done
@@ -57,6 +61,7 @@ else
   if [ "$lockstep" = 1 ]; then sensor_time=lockstep; fi
   "$bin/evoloop-sensor" "${dds_args[@]}" --backend "$backend" --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
 fi
+"$bin/evoloop-slam" "${dds_args[@]}" --robot-id "$robot_id" "${slam_args[@]}" & pids+=($!)
 echo "robot.sh: robot '$robot_id' up ($backend$([ "$lockstep" = 1 ] && echo ", lockstep")); Ctrl-C stops it"
 rc=0
 wait -n "${pids[@]}" || rc=$?
