@@ -50,8 +50,10 @@ struct Frame {
 // sensor in lockstep sends the next one), and keeps the base's true poses by stamp.
 class Consumer {
  public:
-  explicit Consumer(dds::Participant& p, std::function<void(int64_t)> on_frame = {})
-      : on_frame_(std::move(on_frame)),
+  // With manual_ack the test answers frames itself (AckAll), so that it decides when simulated
+  // time may go on.
+  explicit Consumer(dds::Participant& p, bool manual_ack = false)
+      : manual_ack_(manual_ack),
         acks_(p, EVOLOOP_TOPIC_SLAM_INFO, dds::QosPreset::kSensorStream),
         rgb_(p, EVOLOOP_TOPIC_RGB_IMAGE, dds::QosPreset::kSensorStream,
              {[this](const Image& m, const dds::WriterId&) { OnRgb(m); }, {}}),
@@ -101,13 +103,34 @@ class Consumer {
       frames_[stamp].rgb = m;
       ++rgb_count_;
     }
-    if (on_frame_) on_frame_(stamp);
+    if (manual_ack_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      unanswered_.push_back(stamp);
+    } else {
+      Ack(stamp);
+    }
+  }
+  void Ack(int64_t stamp) {
     evoloop_msgs::msg::SlamInfo ack;
-    ack.header().stamp(m.header().stamp());
+    ack.header().stamp(ToRosTime(stamp));
     acks_.Write(ack);
   }
 
-  std::function<void(int64_t)> on_frame_;
+ public:
+  // Answers every frame received so far; returns how many.
+  size_t AckAll() {
+    std::vector<int64_t> stamps;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stamps.swap(unanswered_);
+    }
+    for (int64_t s : stamps) Ack(s);
+    return stamps.size();
+  }
+
+ private:
+  bool manual_ack_;
+  std::vector<int64_t> unanswered_;
   std::mutex mutex_;
   std::map<int64_t, Frame> frames_;
   std::map<int64_t, double> truth_yaw_;
@@ -173,20 +196,28 @@ ClosedLoopRun RunOneTurn() {
     commands.Write(c);
   };
   EXPECT_TRUE(commands.WaitForReaders(1, milliseconds(10000)));
-  // Start (repeated until the base reports it), then a heartbeat with every frame.
-  Consumer consumer(p, [&](int64_t) {
-    std::lock_guard<std::mutex> lock(mutex);
-    command(status ? evoloop_msgs::msg::EPISODE_HEARTBEAT : evoloop_msgs::msg::EPISODE_START);
-  });
+  // The episode starts before simulated time goes on (frames are answered only once the base
+  // reports it): that makes its start, and so every frame, the same in every run.
+  Consumer consumer(p, /*manual_ack=*/true);
   ClosedLoopRun run;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   size_t done_at = 0;
+  auto last_command = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   while (std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(milliseconds(20));
-    std::lock_guard<std::mutex> lock(mutex);
-    if (status && status->state() == evoloop_msgs::msg::EPISODE_DONE && done_at == 0)
-      done_at = consumer.count();
+    bool started = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      started = status.has_value();
+      if (status && status->state() == evoloop_msgs::msg::EPISODE_DONE && done_at == 0)
+        done_at = consumer.count();
+    }
+    if (std::chrono::steady_clock::now() - last_command > milliseconds(50)) {
+      command(started ? evoloop_msgs::msg::EPISODE_HEARTBEAT : evoloop_msgs::msg::EPISODE_START);
+      last_command = std::chrono::steady_clock::now();
+    }
+    if (started) consumer.AckAll();
     if (done_at > 0 && consumer.count() >= done_at + 3) break;  // a few frames at rest
+    std::this_thread::sleep_for(milliseconds(started ? 1 : 20));
   }
   run.done = done_at > 0;
   run.frames = consumer.frames();
