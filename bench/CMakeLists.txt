@@ -8,3 +8,4 @@ endif()
 # The SLAM benchmarks.
 include(${CMAKE_CURRENT_SOURCE_DIR}/slam.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/slam_pipeline.cmake)

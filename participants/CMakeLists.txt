@@ -50,6 +50,6 @@ if(FREENECT_INCLUDE_DIR AND FREENECT_SYNC_LIBRARY AND FREENECT_LIBRARY)
   message(STATUS "evoloop-sensor: Kinect support through libfreenect")
 endif()
 
-add_executable(evoloop-slam slam/main.cc slam/slam_node.cc slam/offline.cc)
+add_executable(evoloop-slam slam/main.cc slam/slam_node.cc slam/offline.cc slam/map_output.cc)
 target_link_libraries(evoloop-slam PRIVATE evoloop_dds evoloop_slam evoloop_camera CLI11::CLI11
                       nlohmann_json::nlohmann_json evoloop_warnings)

@@ -14,6 +14,12 @@ target_sources(evoloop_slam PRIVATE
   parameters.cc
   transition_model.cc)
 
+# ICP verification of loop closures on depth clouds (Evoloop/IcpVerification). Only
+# icp_verification.cc includes PCL; it needs registration, normals (features) and k-d trees on
+# top of the pcl_common/pcl_filters that graph_map.cmake links.
+target_sources(evoloop_slam PRIVATE icp_verification.cc)
+target_link_libraries(evoloop_slam PRIVATE pcl_registration pcl_features pcl_kdtree pcl_search)
+
 # The vision (features, vocabulary, verification) and graph/map parts, each a target_sources() block.
 include(${CMAKE_CURRENT_SOURCE_DIR}/graph_map.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)

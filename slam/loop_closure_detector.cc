@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "slam/icp_verification.h"
 #include "slam/likelihood.h"
 #include "slam/verification.h"
 
@@ -51,11 +52,64 @@ VocabularyOptions VocabularyOptionsFrom(const Parameters& p) {
   return o;
 }
 
+IcpOptions IcpOptionsFrom(const Parameters& p) {
+  IcpOptions o;
+  o.voxel_size = p.evoloop.icp_voxel_size;
+  o.max_correspondence_distance = p.evoloop.icp_max_correspondence_distance;
+  o.coarse_correspondence_distance = std::max(0.3, 3 * o.max_correspondence_distance);
+  o.max_iterations = p.evoloop.icp_max_iterations;
+  o.min_overlap = p.evoloop.icp_min_overlap;
+  o.max_fitness = p.evoloop.icp_max_fitness;
+  o.max_translation = p.evoloop.icp_max_translation;
+  o.max_rotation = p.evoloop.icp_max_rotation;
+  o.min_constraint_ratio = p.evoloop.icp_min_constraint_ratio;
+  return o;
+}
+
 // The largest translation (m) and rotation (rad) about one axis between two poses.
 std::pair<double, double> Motion(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   const Eigen::Isometry3d delta = a.inverse() * b;
   const Eigen::AngleAxisd rotation(delta.rotation());
   return {delta.translation().cwiseAbs().maxCoeff(), std::abs(rotation.angle())};
+}
+
+// Evoloop/IcpVerification after a visual rejection: on success *v holds the ICP transform and
+// variances and *result reports the ICP correspondences as inliers.
+bool VerifyByDepth(const Parameters& parameters, const PoseGraph& graph, const Node& old_node,
+                   const Node& new_node, VerificationResult* v, FrameResult* result) {
+  if (!parameters.evoloop.icp_verification || !old_node.depth_cloud || !new_node.depth_cloud ||
+      !old_node.pose || !new_node.pose) {
+    return false;
+  }
+  // The graph's current estimate: odometry, corrected by the loop closures accepted so far.
+  const auto& poses = graph.optimized_poses();
+  const auto old_pose = poses.find(old_node.id);
+  const auto new_pose = poses.find(new_node.id);
+  const Eigen::Isometry3d guess = old_pose != poses.end() && new_pose != poses.end()
+                                      ? old_pose->second.inverse() * new_pose->second
+                                      : old_node.pose->inverse() * *new_node.pose;
+  const IcpResult icp =
+      VerifyByIcp(*old_node.depth_cloud, *new_node.depth_cloud, guess, IcpOptionsFrom(parameters));
+  std::ostringstream detail;
+  detail << result->detail << "; icp: ";
+  if (!icp.accepted) {
+    detail << icp.reason;
+    result->detail = detail.str();
+    return false;
+  }
+  detail << icp.correspondences << " correspondences, overlap " << icp.overlap << ", fitness "
+         << icp.fitness << " m, correction " << icp.correction_translation << " m "
+         << icp.correction_rotation * 180 / M_PI << " deg";
+  result->detail = detail.str();
+  result->rejection = Rejection::kNone;
+  result->inliers = icp.correspondences;
+  v->accepted = true;
+  v->transform = icp.transform;
+  // As RTAB-Map's ICP registration: the squared residual as the variance of every axis.
+  const double variance = std::max(icp.fitness * icp.fitness, 1e-6);
+  v->linear_variance = variance;
+  v->angular_variance = variance;
+  return true;
 }
 
 }  // namespace
@@ -137,6 +191,9 @@ FrameResult LoopClosureDetector::Process(const camera::RgbdFrame& frame,
           linear < parameters_.rgbd.linear_update && angular < parameters_.rgbd.angular_update;
     }
     const int id = memory_->Add(std::move(features), frame.stamp_ns, pose, frame.ground_truth);
+    if (rgbd && pose && parameters_.evoloop.icp_verification) {
+      memory_->SetDepthCloud(id, CloudFromDepth(frame, IcpOptionsFrom(parameters_)));
+    }
     int survivor = id;
     const Rehearsal rehearsal = memory_->Rehearse(&survivor);
     memory_->UpdateStm();
@@ -264,16 +321,20 @@ bool LoopClosureDetector::Verify(int old_id, int new_id, FrameResult* result) {
   options.nndr = static_cast<float>(parameters_.vis.cor_nndr);
   options.iterations = parameters_.vis.iterations;
   options.reprojection_error = parameters_.vis.pnp_reproj_error;
-  const VerificationResult v = VerifyLoopClosure(old_node.features, new_node.features, options);
-  result->times.verification_ms = MsSince(stage);
+  VerificationResult v = VerifyLoopClosure(old_node.features, new_node.features, options);
   result->visual_matches = v.matches;
   result->inliers = v.inliers;
   if (!v.accepted) {
     result->rejection = v.matches < options.min_inliers ? Rejection::kRegistrationFailed
                                                         : Rejection::kNotEnoughInliers;
     result->detail = v.reason;
-    return false;
+    // Beyond RTAB-Map: the depth geometry of views PnP cannot register, from the pose guess.
+    if (!rgbd || !VerifyByDepth(parameters_, graph_, old_node, new_node, &v, result)) {
+      result->times.verification_ms = MsSince(stage);
+      return false;
+    }
   }
+  result->times.verification_ms = MsSince(stage);
   result->transform = v.transform;
   if (!rgbd || !graph_.HasNode(old_id) || !graph_.HasNode(new_id)) return true;
   stage = Clock::now();

@@ -6,12 +6,14 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "camera/rgbd_frame.h"
 #include "slam/features.h"
+#include "slam/icp_verification.h"
 #include "slam/neighbors.h"
 #include "slam/vocabulary.h"
 
@@ -26,6 +28,8 @@ struct Node {
   FrameFeatures features;  // kept for geometric verification (Mem/RawDescriptorsKept)
   std::optional<Eigen::Isometry3d> pose;  // camera pose from odometry (RGB-D mode)
   std::optional<camera::Pose3> ground_truth;
+  // Decimated depth cloud for ICP verification; kept only with Evoloop/IcpVerification.
+  std::optional<DepthCloud> depth_cloud;
   bool has_loop_closure = false;
 
   // A node without a single visual word is "bad" and never a candidate (spec 3.5).
@@ -54,6 +58,12 @@ class Memory {
   // Quantises the features into a new node in STM, linked to the previous node. Returns its id.
   int Add(FrameFeatures features, int64_t stamp_ns, std::optional<Eigen::Isometry3d> pose,
           std::optional<camera::Pose3> ground_truth);
+
+  // Gives a node in RAM its depth cloud (Evoloop/IcpVerification); unknown ids are ignored.
+  void SetDepthCloud(int id, DepthCloud cloud) {
+    const auto it = nodes_.find(id);
+    if (it != nodes_.end()) it->second.depth_cloud = std::move(cloud);
+  }
 
   // Rehearses the newest node with the previous one in STM. On a merge the newest node is
   // removed and *survivor is the older one; otherwise *survivor is the newest node.

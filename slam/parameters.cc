@@ -167,6 +167,49 @@ const std::vector<Row>& Rows() {
           [](Parameters& p) -> bool& { return p.evoloop.icp_verification; },
           "evoloop extension (RTAB-Map ignores it): also verify loop closures by ICP on the "
           "depth point clouds, for views PnP cannot register (plain walls, corners, doors)."),
+      Double(
+          "Evoloop/IcpVoxelSize", [](Parameters& p) -> double& { return p.evoloop.icp_voxel_size; },
+          0, kInf,
+          "evoloop extension: voxel size (m) of the depth cloud each node keeps for ICP; the "
+          "cloud is every 4th pixel within 0.5-4 m, one point per voxel.",
+          true),
+      Double(
+          "Evoloop/IcpMaxCorrespondenceDistance",
+          [](Parameters& p) -> double& { return p.evoloop.icp_max_correspondence_distance; }, 0,
+          kInf,
+          "evoloop extension: ICP pairs points closer than this (m) in its fine pass and to "
+          "measure overlap and fitness (a coarse pass at 0.3 m runs first).",
+          true),
+      Int(
+          "Evoloop/IcpMaxIterations",
+          [](Parameters& p) -> int& { return p.evoloop.icp_max_iterations; }, 1, kInf,
+          "evoloop extension: ICP iterations per pass."),
+      Double(
+          "Evoloop/IcpMinOverlap",
+          [](Parameters& p) -> double& { return p.evoloop.icp_min_overlap; }, 0, 1,
+          "evoloop extension: fraction of the new cloud's points that must find a partner in "
+          "the old one; it also keeps ICP from accepting views that only partly overlap."),
+      Double(
+          "Evoloop/IcpMaxFitness",
+          [](Parameters& p) -> double& { return p.evoloop.icp_max_fitness; }, 0, kInf,
+          "evoloop extension: largest RMS point-to-plane residual (m) of an accepted ICP "
+          "registration; it also sets the loop-closure link's variance.",
+          true),
+      Double(
+          "Evoloop/IcpMaxTranslation",
+          [](Parameters& p) -> double& { return p.evoloop.icp_max_translation; }, 0, kInf,
+          "evoloop extension: largest translation (m) ICP may correct the odometry guess by; "
+          "ICP refines a guess, it never finds a far match."),
+      Double(
+          "Evoloop/IcpMaxRotation",
+          [](Parameters& p) -> double& { return p.evoloop.icp_max_rotation; }, 0, 3.14,
+          "evoloop extension: largest rotation (rad) ICP may correct the odometry guess by."),
+      Double(
+          "Evoloop/IcpMinConstraintRatio",
+          [](Parameters& p) -> double& { return p.evoloop.icp_min_constraint_ratio; }, 0, 1,
+          "evoloop extension: smallest over largest eigenvalue of the point-to-plane ICP "
+          "information matrix; below it the geometry is degenerate (a plain wall, wall and "
+          "floor) and the loop closure is rejected."),
       Bool(
           "Evoloop/UniformFirstPosterior",
           [](Parameters& p) -> bool& { return p.evoloop.uniform_first_posterior; },

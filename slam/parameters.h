@@ -74,10 +74,18 @@ struct GfttParameters {
 
 // evoloop's own keys; RTAB-Map ignores them.
 struct EvoloopParameters {
-  bool icp_verification = false;        // Evoloop/IcpVerification
-  bool uniform_first_posterior = true;  // Evoloop/UniformFirstPosterior
-  bool appearance_verification = true;  // Evoloop/AppearanceVerification
-  int appearance_min_inliers = 12;      // Evoloop/AppearanceMinInliers
+  bool icp_verification = false;                 // Evoloop/IcpVerification
+  double icp_voxel_size = 0.05;                  // Evoloop/IcpVoxelSize, m
+  double icp_max_correspondence_distance = 0.1;  // Evoloop/IcpMaxCorrespondenceDistance, m
+  int icp_max_iterations = 30;                   // Evoloop/IcpMaxIterations
+  double icp_min_overlap = 0.6;                  // Evoloop/IcpMinOverlap
+  double icp_max_fitness = 0.02;                 // Evoloop/IcpMaxFitness, m
+  double icp_max_translation = 0.3;              // Evoloop/IcpMaxTranslation, m
+  double icp_max_rotation = 0.35;                // Evoloop/IcpMaxRotation, rad
+  double icp_min_constraint_ratio = 0.005;       // Evoloop/IcpMinConstraintRatio
+  bool uniform_first_posterior = true;           // Evoloop/UniformFirstPosterior
+  bool appearance_verification = true;           // Evoloop/AppearanceVerification
+  int appearance_min_inliers = 12;               // Evoloop/AppearanceMinInliers
 };
 
 struct Parameters {

@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   app.add_option("--robot-id", node_options.robot_id, "this robot's id (evaluation requests)");
   app.add_option("--map-dir", node_options.map_dir,
                  "where to write the map at shutdown (PCD, PLY)");
+  std::string write_params;
+  app.add_option("--write-params", write_params,
+                 "write the effective parameters as an RTAB-Map ini file and exit");
   app.footer(
       "RTAB-Map parameters: --Group/Name value, e.g. --Rtabmap/LoopThr 0.11 (docs/parameters.md)");
 
@@ -78,6 +81,12 @@ int main(int argc, char** argv) {
     if (!params_file.empty())
       parameters = evoloop::slam::ParametersFromIni(ReadFile(params_file), parameters);
     parameters = evoloop::slam::WithValues(parameters, extracted.parameters);
+    if (!write_params.empty()) {
+      std::ofstream out(write_params);
+      out << evoloop::slam::ToIni(parameters);
+      if (!out) throw std::runtime_error("cannot write '" + write_params + "'");
+      return 0;
+    }
     if (*offline_cmd) {
       spdlog::set_level(spdlog::level::warn);  // the summary line is the output
       return evoloop::RunOffline(offline, parameters);

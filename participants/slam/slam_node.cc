@@ -115,6 +115,7 @@ SlamNode::SlamNode(dds::Participant& participant, const slam::Parameters& parame
                       Trim(odometry_);
                     },
                     {}}) {
+  if (!options_.map_dir.empty()) map_ = std::make_unique<MapOutput>(options_.map_dir);
   spdlog::info("SLAM ready: Bayes/PredictionLC {}, Rtabmap/LoopThr {}, Mem/STMSize {}",
                slam::FormatPredictionLc(parameters.bayes.prediction_lc),
                parameters.rtabmap.loop_thr, parameters.mem.stm_size);
@@ -145,6 +146,10 @@ void SlamNode::Spin(ShutdownSignal& shutdown) {
   while (!shutdown.Requested()) ProcessReady(shutdown);
   spdlog::info("{} frames, {} loop closures, {} dropped", frame_index_, detector_.loop_closures(),
                frames_dropped_);
+  if (map_) {
+    std::lock_guard<std::mutex> lock(detector_mutex_);
+    spdlog::info("{}", map_->Write(detector_.pose_graph()));
+  }
 }
 
 void SlamNode::ProcessReady(ShutdownSignal& shutdown) {
@@ -226,7 +231,7 @@ void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& d
     frame.intrinsics.fy = info->k()[4];
     frame.intrinsics.cy = info->k()[5];
   }
-  frame.rgb = std::move(pending.rgb.data());
+  frame.rgb = pending.rgb.data();
   if (rgb.encoding() == "bgr8") {
     for (size_t i = 0; i + 2 < frame.rgb.size(); i += 3) std::swap(frame.rgb[i], frame.rgb[i + 2]);
   }
@@ -234,7 +239,12 @@ void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& d
     frame.depth.resize(depth->data().size() / 2);
     std::memcpy(frame.depth.data(), depth->data().data(), depth->data().size());
   }
-  const slam::FrameResult result = detector_.Process(frame, CameraPoseAt(pending.stamp_ns));
+  const std::optional<Eigen::Isometry3d> pose = CameraPoseAt(pending.stamp_ns);
+  const slam::FrameResult result = detector_.Process(frame, pose);
+  if (map_ && pose && result.ref_id > 0 && !map_->Has(result.ref_id) &&
+      detector_.pose_graph().HasNode(result.ref_id)) {
+    map_->Add(result.ref_id, *pose, frame);
+  }
   if (result.loop_closure_id != 0) {
     spdlog::info("loop closure {} -> {} (hypothesis {:.3f}, {} inliers)", result.ref_id,
                  result.loop_closure_id, result.hypothesis_value, result.inliers);

@@ -17,6 +17,7 @@
 #include "participants/common/reader.h"
 #include "participants/common/shutdown.h"
 #include "participants/common/writer.h"
+#include "participants/slam/map_output.h"
 #include "sensor_msgsPubSubTypes.h"
 #include "slam/loop_closure_detector.h"
 #include "slam/parameters.h"
@@ -75,6 +76,7 @@ class SlamNode {
   slam::LoopClosureDetector detector_;
   uint32_t frame_index_ = 0;
   uint32_t frames_dropped_ = 0;
+  std::unique_ptr<MapOutput> map_;  // with --map-dir
 
   dds::Writer<evoloop_msgs::msg::SlamInfoPubSubType> info_writer_;
   dds::Reader<sensor_msgs::msg::ImagePubSubType> rgb_reader_;

@@ -15,5 +15,6 @@ evoloop_add_dds_test(NAME robot_sensor_process COMMAND $<TARGET_FILE:robot_senso
 add_executable(robot_slam_closed_loop_test slam_closed_loop_test.cc)
 target_include_directories(robot_slam_closed_loop_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(robot_slam_closed_loop_test PRIVATE EVOLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(robot_slam_closed_loop_test PRIVATE evoloop_dds GTest::gtest_main evoloop_warnings)
+target_link_libraries(robot_slam_closed_loop_test PRIVATE evoloop_dds GTest::gtest_main
+                      nlohmann_json::nlohmann_json evoloop_warnings)
 evoloop_add_dds_test(NAME robot_slam_closed_loop COMMAND $<TARGET_FILE:robot_slam_closed_loop_test> TIMEOUT 400)

@@ -20,6 +20,9 @@
 #include "participants/common/writer.h"
 #include "tests/support/process.h"
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 namespace evoloop {
 namespace {
 
@@ -30,7 +33,8 @@ TEST(SlamClosedLoopTest, ThreeTurnsCloseLoopsOnlyBetweenViewsThatOverlap) {
   Process base("evoloop-base", {"--robot-id", "r1", "--time", "sim", "--log-level", "warn"});
   Process sensor("evoloop-sensor", {"--backend", "sim", "--time", "lockstep", "--rate", "1",
                                     "--preset", "lab", "--seed", "7", "--log-level", "warn"});
-  Process slam("evoloop-slam", {"--robot-id", "r1", "--log-level", "warn"});
+  const std::string map_dir = ::testing::TempDir() + "/closed_loop_map";
+  Process slam("evoloop-slam", {"--robot-id", "r1", "--log-level", "warn", "--map-dir", map_dir});
   dds::Participant p(dds::ResolveParticipantOptions({}, "test"));
 
   std::mutex mutex;
@@ -106,6 +110,24 @@ TEST(SlamClosedLoopTest, ThreeTurnsCloseLoopsOnlyBetweenViewsThatOverlap) {
   }
   std::printf("%d loop closures in %zu frames\n", closures, infos.size());
   EXPECT_GT(closures, 0);
+
+  // At shutdown the SLAM writes the map. With the loop closures the three turns map each object
+  // once, as one turn does; from the drifting odometry alone they do not (the paper's Fig. 11).
+  slam.Signal(SIGINT);
+  ASSERT_EQ(slam.Wait(milliseconds(60000)), 0);
+  std::ifstream in(map_dir + "/map_stats.json");
+  ASSERT_TRUE(in) << "no map_stats.json";
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  const double first_turn = stats["first_turn"]["occupied_voxels"];
+  const double optimized = stats["optimized"]["occupied_voxels"];
+  const double odometry = stats["odometry"]["occupied_voxels"];
+  std::printf("occupied voxels: first turn %.0f, three turns optimised %.0f, from odometry %.0f\n",
+              first_turn, optimized, odometry);
+  EXPECT_LT(optimized, 1.2 * first_turn);
+  EXPECT_GT(odometry, 1.5 * first_turn);
+  for (const char* file : {"/map.pcd", "/map.ply", "/occupancy.ply"}) {
+    EXPECT_TRUE(std::ifstream(map_dir + file).good()) << file;
+  }
 }
 
 }  // namespace

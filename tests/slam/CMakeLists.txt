@@ -10,3 +10,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/vision_tests.cmake)
 
 # The whole detector on real and rendered sequences, against RTAB-Map's results.
 evoloop_add_gtest(slam_detector_test detector_test.cc LIBS evoloop_slam evoloop_camera opencv_core opencv_imgcodecs)
+evoloop_add_gtest(slam_icp_test icp_verification_test.cc LIBS evoloop_slam evoloop_camera evoloop_sim)
