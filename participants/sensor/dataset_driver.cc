@@ -19,11 +19,8 @@ int RunDataset(dds::Participant& participant, camera::FrameSource& source,
                                                          dds::QosPreset::kSensorStream);
   std::unique_ptr<LockstepGate> gate;
   if (timing.mode == TimeMode::kLockstep) {
-    gate = std::make_unique<LockstepGate>(participant, timing.ack_topic);
-    spdlog::info("lockstep: waiting for a consumer on {}", timing.ack_topic);
-    while (!gate->WaitForConsumer(std::chrono::seconds(5), shutdown)) {
-      if (shutdown.Requested()) return 0;
-    }
+    gate = LockstepGate::WhenConsumerArrives(participant, timing.ack_topic, shutdown);
+    if (!gate) return 0;  // shut down while waiting
   }
   const auto wall_start = std::chrono::steady_clock::now();
   const int64_t period_ns = timing.rate_hz > 0 ? static_cast<int64_t>(1e9 / timing.rate_hz) : 0;

@@ -1,5 +1,7 @@
 #include "participants/sensor/lockstep.h"
 
+#include <spdlog/spdlog.h>
+
 #include "participants/common/qos.h"
 #include "participants/common/ros_time.h"
 
@@ -13,6 +15,17 @@ LockstepGate::LockstepGate(dds::Participant& participant, const std::string& ack
                answered_.notify_all();
              },
              {}}) {}
+
+std::unique_ptr<LockstepGate> LockstepGate::WhenConsumerArrives(dds::Participant& participant,
+                                                                const std::string& ack_topic,
+                                                                ShutdownSignal& shutdown) {
+  auto gate = std::make_unique<LockstepGate>(participant, ack_topic);
+  spdlog::info("lockstep: waiting for a consumer on {}", ack_topic);
+  while (!gate->WaitForConsumer(std::chrono::seconds(5), shutdown)) {
+    if (shutdown.Requested()) return nullptr;
+  }
+  return gate;
+}
 
 bool LockstepGate::WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout,
                               ShutdownSignal& shutdown) {

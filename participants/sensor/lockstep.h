@@ -4,6 +4,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 
@@ -20,6 +21,11 @@ namespace evoloop {
 class LockstepGate {
  public:
   LockstepGate(dds::Participant& participant, const std::string& ack_topic);
+
+  // A gate once a consumer publishes on the ack topic; nullptr when shutdown came first.
+  static std::unique_ptr<LockstepGate> WhenConsumerArrives(dds::Participant& participant,
+                                                           const std::string& ack_topic,
+                                                           ShutdownSignal& shutdown);
 
   // Waits until a consumer has answered the frame stamped stamp_ns. False on timeout or
   // shutdown.

@@ -109,11 +109,8 @@ int RunSimulator(dds::Participant& participant, const sim::World& world,
                                                          dds::QosPreset::kSensorStream);
   std::unique_ptr<LockstepGate> gate;
   if (timing.mode == TimeMode::kLockstep) {
-    gate = std::make_unique<LockstepGate>(participant, timing.ack_topic);
-    spdlog::info("lockstep: waiting for a consumer on {}", timing.ack_topic);
-    while (!gate->WaitForConsumer(std::chrono::seconds(5), shutdown)) {
-      if (shutdown.Requested()) return 0;
-    }
+    gate = LockstepGate::WhenConsumerArrives(participant, timing.ack_topic, shutdown);
+    if (!gate) return 0;  // shut down while waiting
   }
   spdlog::info("simulated time: {} Hz frames, {}", rate_hz,
                gate ? "lockstep" : "scaled x" + std::to_string(timing.scale));
