@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -25,6 +26,8 @@
 #include "participants/common/topic_names.h"
 #include "participants/common/writer.h"
 #include "sensor_msgsPubSubTypes.h"
+#include "sim/renderer.h"
+#include "sim/world.h"
 #include "tests/support/process.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/test_files.h"
@@ -257,6 +260,19 @@ TEST(SensorProcessTest, OneTurnClosedLoopSeesTheStartAgainAndIsDeterministic) {
               other);
   EXPECT_GT(same, 0.8);
   EXPECT_LT(other, 0.5);
+
+  // What went over DDS is what the renderer makes for the true pose (whose depth the sim tests
+  // check against the room's geometry): the first frame, at the start pose at rest, byte for byte.
+  const sim::World world = sim::World::Build(sim::WorldPreset("lab"), 3);
+  const camera::RgbdFrame local = sim::Renderer(world).Render(world.start(), 0.0, 0);
+  ASSERT_EQ(first.depth->data().size(), local.depth.size() * 2);
+  EXPECT_EQ(std::memcmp(first.depth->data().data(), local.depth.data(), first.depth->data().size()),
+            0);
+  EXPECT_TRUE(first.rgb.data() == local.rgb);
+  // Its depth is in millimetres: the central pixel sees a wall of the 5 x 4 m room.
+  const uint16_t centre = local.depth[240 * 640 + 320];
+  EXPECT_GT(centre, 500);
+  EXPECT_LT(centre, 4500);
 
   // Lockstep is deterministic: the same run again gives the same frames, bit for bit.
   const ClosedLoopRun again = RunOneTurn();
