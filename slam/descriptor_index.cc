@@ -68,7 +68,8 @@ void ScanSlots(const Code* codes, const int* ids, const uint8_t* alive, size_t b
 // descriptors ahead: at hundreds of thousands of words each one is a cache miss.
 void GatherCandidates(const uint32_t* offsets, const uint32_t* entries, size_t built,
                       const uint16_t* masks, size_t mask_count, int tables, size_t buckets,
-                      const Code& query, std::vector<uint32_t>* candidates) {
+                      size_t max_probe_bucket, const Code& query,
+                      std::vector<uint32_t>* candidates) {
   candidates->clear();
   uint32_t bucket[1024];
   for (int t = 0; t < tables; ++t) {
@@ -82,6 +83,10 @@ void GatherCandidates(const uint32_t* offsets, const uint32_t* entries, size_t b
     for (size_t m = 0; m < mask_count; ++m) {
       const uint32_t begin = table_offsets[bucket[m]];
       const uint32_t end = table_offsets[bucket[m] + 1];
+      // masks[0] is the query's own bucket: always searched, so every descriptor within 15 bits
+      // is still found. A crowded probe bucket (clustered real descriptors) costs much and
+      // rarely holds the nearest word.
+      if (m > 0 && max_probe_bucket > 0 && end - begin > max_probe_bucket) continue;
       candidates->insert(candidates->end(), table_entries + begin, table_entries + end);
     }
   }
@@ -215,7 +220,7 @@ NearestTwo DescriptorIndex::Search(const Descriptor& query,
   size_t linear_from = 0;
   if (options_.strategy == SearchStrategy::kMultiIndexHashing && built_ > 0) {
     GatherCandidates(offsets_.data(), entries_.data(), built_, masks_.data(), masks_.size(),
-                     kTables, kBuckets, code, candidates);
+                     kTables, kBuckets, options_.max_probe_bucket, code, candidates);
     ScoreCandidates(codes_.data(), ids_.data(), alive_.data(), *candidates, code, &top);
     linear_from = built_;
   }

@@ -29,6 +29,10 @@ struct DescriptorIndexOptions {
   // Descriptors added since the last table build are scanned linearly. The tables are rebuilt
   // when more than a quarter of the indexed count (at least 1024) wait, or max_unindexed.
   size_t max_unindexed = 4096;
+  // Probe buckets (all but the query's own) holding more than this many descriptors are skipped;
+  // 0 = none. Measured in docs/benchmarks.md: 3 to 6 times faster quantisation on real ORB
+  // words, the same loop closures on the reference sequences.
+  size_t max_probe_bucket = 64;
 };
 
 struct Neighbor {
