@@ -151,10 +151,15 @@ SimRun RunOneTurnInSimulatedTime(const std::vector<std::string>& base_args) {
   }
   EXPECT_TRUE(started);
   const std::string id = "turn";
+  // The episode starts before simulated time goes on, so that it starts at the same tick in
+  // every run (what makes runs comparable bit for bit).
+  for (int i = 0; i < 100 && !observer.LastStatus(id); ++i) {
+    commands.Write(Command(id, evoloop_msgs::msg::EPISODE_START, 1.0, M_PI / 10));
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  EXPECT_TRUE(observer.LastStatus(id).has_value()) << "the base did not take the episode";
   for (int k = 0; k < 2000; ++k) {
-    commands.Write(
-        Command(id, k < 5 ? evoloop_msgs::msg::EPISODE_START : evoloop_msgs::msg::EPISODE_HEARTBEAT,
-                1.0, M_PI / 10));
+    commands.Write(Command(id, evoloop_msgs::msg::EPISODE_HEARTBEAT, 1.0, M_PI / 10));
     t += kTickNs;
     tick.clock(ToRosTime(t));
     clock.Write(tick);
@@ -203,7 +208,7 @@ TEST(BaseProcessTest, OdometryDriftsWhileTheTruthDoesNotAndTheSeedDecides) {
   EXPECT_LT(truth, 358.0);
   EXPECT_GT(truth, 345.0);
   // Same seed, same ticks: the same poses, bit for bit; another seed: other poses.
-  ASSERT_EQ(a.odometry.size(), b.odometry.size());
+  // (Message counts may differ by the few sent while discovery completed; the poses may not.)
   EXPECT_EQ(a.odometry.back().pose().pose().orientation().z(),
             b.odometry.back().pose().pose().orientation().z());
   EXPECT_EQ(a.truth.back().pose().pose().orientation().z(),

@@ -23,7 +23,9 @@ inline std::string BinDir() {
   return bin != nullptr ? bin : std::string(EVOLOOP_SOURCE_DIR) + "/build/bin";
 }
 
-// A child process of a multi-process test; killed (SIGKILL) if still running at destruction.
+// A child process of a multi-process test. At destruction a process still running is asked to
+// stop (SIGTERM: a clean DDS shutdown, so no stale shared-memory ports are left for the next
+// test), and killed when it does not within 5 s.
 class Process {
  public:
   // Starts BinDir()/program with args, stdout and stderr shared with the test.
@@ -39,8 +41,11 @@ class Process {
   }
   ~Process() {
     if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      Wait(std::chrono::seconds(5));
+      ::kill(pid_, SIGTERM);
+      if (Wait(std::chrono::seconds(5)) < 0) {
+        ::kill(pid_, SIGKILL);
+        Wait(std::chrono::seconds(5));
+      }
     }
   }
   Process(const Process&) = delete;
