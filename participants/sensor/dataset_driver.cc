@@ -62,7 +62,7 @@ int RunDataset(dds::Participant& participant, camera::FrameSource& source,
     if (gate &&
         !gate->WaitForAck(
             stamp, std::chrono::milliseconds(static_cast<int64_t>(timing.ack_timeout * 1000)),
-            shutdown)) {
+            shutdown, [&] { camera.Publish(*frame, stamp); })) {
       if (shutdown.Requested()) break;
       spdlog::error("lockstep: no answer on {} for frame {} within {} s", timing.ack_topic,
                     frame->name, timing.ack_timeout);

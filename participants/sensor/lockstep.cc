@@ -28,11 +28,19 @@ std::unique_ptr<LockstepGate> LockstepGate::WhenConsumerArrives(dds::Participant
 }
 
 bool LockstepGate::WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout,
-                              ShutdownSignal& shutdown) {
+                              ShutdownSignal& shutdown, const std::function<void()>& resend) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto next_resend = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   std::unique_lock<std::mutex> lock(mutex_);
   while (newest_ack_ns_ < stamp_ns) {
-    if (shutdown.Requested() || std::chrono::steady_clock::now() >= deadline) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (shutdown.Requested() || now >= deadline) return false;
+    if (resend && now >= next_resend) {
+      lock.unlock();
+      resend();
+      lock.lock();
+      next_resend = now + std::chrono::seconds(1);
+    }
     answered_.wait_for(lock, std::chrono::milliseconds(20));
   }
   return true;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -28,8 +29,11 @@ class LockstepGate {
                                                            ShutdownSignal& shutdown);
 
   // Waits until a consumer has answered the frame stamped stamp_ns. False on timeout or
-  // shutdown.
-  bool WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout, ShutdownSignal& shutdown);
+  // shutdown. Every second without an answer it calls resend: a frame or an answer sent while
+  // discovery was still completing on the far side is lost (volatile topics), and a repeated
+  // frame is answered again without being processed twice.
+  bool WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout, ShutdownSignal& shutdown,
+                  const std::function<void()>& resend = {});
   // Waits until a consumer publishes on the ack topic at all.
   bool WaitForConsumer(std::chrono::milliseconds timeout, ShutdownSignal& shutdown);
 

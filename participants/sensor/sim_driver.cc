@@ -142,8 +142,10 @@ int RunSimulator(dds::Participant& participant, const sim::World& world,
                     t * 1e-9);
       return 1;
     }
-    camera.Publish(renderer.Render(InRoom(world, pose->pose), pose->angular_speed, k), t);
-    if (gate && !gate->WaitForAck(t, ack_timeout, shutdown)) {
+    const camera::RgbdFrame frame =
+        renderer.Render(InRoom(world, pose->pose), pose->angular_speed, k);
+    camera.Publish(frame, t);
+    if (gate && !gate->WaitForAck(t, ack_timeout, shutdown, [&] { camera.Publish(frame, t); })) {
       if (shutdown.Requested()) break;
       spdlog::error("lockstep: no answer on {} for the frame at {:.3f} s within {} s",
                     timing.ack_topic, t * 1e-9, timing.ack_timeout);

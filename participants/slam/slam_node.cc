@@ -130,6 +130,7 @@ slam::Status SlamNode::ApplyParameters(const slam::KeyValues& values) {
   if (!status.ok()) return status;
   parameters_ = next;
   detector_.SetParameters(parameters_);
+  last_answer_.reset();
   frame_index_ = 0;
   frames_dropped_ = 0;
   return status;
@@ -138,6 +139,7 @@ slam::Status SlamNode::ApplyParameters(const slam::KeyValues& values) {
 void SlamNode::ResetMemory() {
   std::lock_guard<std::mutex> lock(detector_mutex_);
   detector_.Reset();
+  last_answer_.reset();
   frame_index_ = 0;
   frames_dropped_ = 0;
 }
@@ -210,6 +212,12 @@ void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& d
   std::string bad = CheckRgb(rgb);
   if (bad.empty() && depth) bad = CheckDepth(*depth, rgb);
   std::lock_guard<std::mutex> lock(detector_mutex_);
+  if (last_answer_ && pending.stamp_ns <= ToNanoseconds(last_answer_->header().stamp())) {
+    // A repeated frame (lockstep resends when an answer was lost): answer again, never twice.
+    if (pending.stamp_ns == ToNanoseconds(last_answer_->header().stamp()))
+      info_writer_.Write(*last_answer_);
+    return;
+  }
   ++frame_index_;
   if (!bad.empty()) {
     ++frames_dropped_;
@@ -290,6 +298,7 @@ void SlamNode::PublishInfo(int64_t stamp_ns, const slam::FrameResult& r,
   t.optimization_ms(static_cast<float>(r.times.optimization_ms));
   t.total_ms(static_cast<float>(r.times.total_ms));
   info_writer_.Write(info);
+  last_answer_ = std::move(info);
 }
 
 }  // namespace evoloop

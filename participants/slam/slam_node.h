@@ -77,6 +77,8 @@ class SlamNode {
   uint32_t frame_index_ = 0;
   uint32_t frames_dropped_ = 0;
   std::unique_ptr<MapOutput> map_;  // with --map-dir
+  // The last answer, repeated when the camera repeats a frame whose answer it did not get.
+  std::optional<evoloop_msgs::msg::SlamInfo> last_answer_;
 
   dds::Writer<evoloop_msgs::msg::SlamInfoPubSubType> info_writer_;
   dds::Reader<sensor_msgs::msg::ImagePubSubType> rgb_reader_;
