@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "camera/rgbd_frame.h"
+
 namespace evoloop::camera {
 
 class FrameCursor {
@@ -19,6 +21,18 @@ class FrameCursor {
   // Records `index` as bad: logs `problem` once as a warning and counts it.
   void Drop(size_t index, const std::string& problem);
   void Rewind() { next_ = 0; }
+
+  // The next frame that loads: load(index, &problem) gives the frame, or nothing and the reason
+  // (the frame is then dropped as above and the next one tried).
+  template <class Load>
+  std::optional<RgbdFrame> NextGood(Load&& load) {
+    while (const auto index = Take()) {
+      std::string problem;
+      if (auto frame = load(*index, &problem)) return frame;
+      Drop(*index, problem);
+    }
+    return std::nullopt;
+  }
 
   size_t size() const { return bad_.size(); }
   size_t dropped() const { return dropped_; }

@@ -61,12 +61,8 @@ ImageFolderSource::ImageFolderSource(const std::string& dir, const SourceOptions
 }
 
 std::optional<RgbdFrame> ImageFolderSource::Next() {
-  while (const auto index = cursor_.Take()) {
-    std::string problem;
-    if (auto frame = Load(entries_[*index], &problem)) return frame;
-    cursor_.Drop(*index, problem);
-  }
-  return std::nullopt;
+  return cursor_.NextGood(
+      [&](size_t i, std::string* problem) { return Load(entries_[i], problem); });
 }
 
 std::optional<RgbdFrame> ImageFolderSource::Load(const Entry& entry, std::string* problem) {

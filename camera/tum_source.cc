@@ -103,12 +103,8 @@ TumSource::TumSource(const std::string& dir, const SourceOptions& options)
 }
 
 std::optional<RgbdFrame> TumSource::Next() {
-  while (const auto index = cursor_.Take()) {
-    std::string problem;
-    if (auto frame = Load(entries_[*index], &problem)) return frame;
-    cursor_.Drop(*index, problem);
-  }
-  return std::nullopt;
+  return cursor_.NextGood(
+      [&](size_t i, std::string* problem) { return Load(entries_[i], problem); });
 }
 
 std::optional<RgbdFrame> TumSource::Load(const Entry& entry, std::string* problem) {
