@@ -18,6 +18,9 @@ Policies PoliciesFor(QosPreset preset) {
   switch (preset) {
     case QosPreset::kSensorStream:
       break;
+    case QosPreset::kFrameRecord:
+      p.depth = 100;
+      break;
     case QosPreset::kSensorStreamBestEffort:
       p.reliability = fdds::BEST_EFFORT_RELIABILITY_QOS;
       p.depth = 2;

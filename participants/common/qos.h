@@ -13,6 +13,10 @@ enum class QosPreset {
   // Camera frames, odometry, clock, SLAM info: reliable (so lockstep replay never loses a
   // frame, and best-effort readers such as rviz2 still match), volatile, keep last 5.
   kSensorStream,
+  // Small records per tick or frame (odometry, true pose, SLAM info): as kSensorStream
+  // but keep last 100, so that a reader lagging by seconds of fast lockstep replay (a loaded
+  // machine, a monitor over Wi-Fi) still receives every record.
+  kFrameRecord,
   // Sensor-stream readers that prefer the newest sample to a complete history (live viewers).
   kSensorStreamBestEffort,
   // cmd_vel, e-stop, episode commands: reliable, volatile, keep last 10, and writer liveliness

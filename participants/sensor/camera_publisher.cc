@@ -1,6 +1,7 @@
 #include "participants/sensor/camera_publisher.h"
 
 #include <cstring>
+#include <thread>
 
 #include "participants/common/qos.h"
 #include "participants/common/ros_time.h"
@@ -62,7 +63,7 @@ CameraPublisher::CameraPublisher(dds::Participant& participant, bool publish_gro
       info_(participant, EVOLOOP_TOPIC_CAMERA_INFO, dds::QosPreset::kSensorStream) {
   if (publish_ground_truth) {
     ground_truth_ = std::make_unique<dds::Writer<nav_msgs::msg::OdometryPubSubType>>(
-        participant, EVOLOOP_TOPIC_GROUND_TRUTH, dds::QosPreset::kSensorStream);
+        participant, EVOLOOP_TOPIC_GROUND_TRUTH, dds::QosPreset::kFrameRecord);
   }
 }
 
@@ -85,6 +86,15 @@ void CameraPublisher::Publish(const camera::RgbdFrame& frame, int64_t stamp_ns) 
     ground_truth_->Write(truth);
   }
   rgb_.Write(ToRgbImage(frame, stamp_ns));
+}
+
+void CameraPublisher::WaitForConsumerStreams(std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const int rgb = rgb_.MatchedReaders();
+    if (rgb > 0 && depth_.MatchedReaders() >= rgb && info_.MatchedReaders() >= rgb) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 }  // namespace evoloop

@@ -1,6 +1,7 @@
 #ifndef EVOLOOP_PARTICIPANTS_SENSOR_CAMERA_PUBLISHER_H_
 #define EVOLOOP_PARTICIPANTS_SENSOR_CAMERA_PUBLISHER_H_
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 
@@ -22,6 +23,11 @@ class CameraPublisher {
 
   void Publish(const camera::RgbdFrame& frame, int64_t stamp_ns);
   int MatchedReaders() const { return rgb_.MatchedReaders(); }
+  // Waits (up to timeout) until the rgb stream has a reader and the depth and info streams have
+  // as many: in lockstep the first frame must not go out while a consumer's depth reader is
+  // still being discovered (volatile topics: it would get the rgb image alone). A consumer
+  // without a depth reader (appearance-only) just costs the timeout once.
+  void WaitForConsumerStreams(std::chrono::milliseconds timeout) const;
 
  private:
   dds::Writer<sensor_msgs::msg::ImagePubSubType> rgb_;

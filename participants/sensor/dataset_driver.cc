@@ -21,6 +21,7 @@ int RunDataset(dds::Participant& participant, camera::FrameSource& source,
   if (timing.mode == TimeMode::kLockstep) {
     gate = LockstepGate::WhenConsumerArrives(participant, timing.ack_topic, shutdown);
     if (!gate) return 0;  // shut down while waiting
+    camera.WaitForConsumerStreams(std::chrono::seconds(2));
   }
   const auto wall_start = std::chrono::steady_clock::now();
   const int64_t period_ns = timing.rate_hz > 0 ? static_cast<int64_t>(1e9 / timing.rate_hz) : 0;

@@ -27,8 +27,10 @@ struct TimingOptions {
   double scale = 1.0;
   double rate_hz = 0.0;  // frames per second of (simulated) time; 0 = the backend's own
   std::string ack_topic = EVOLOOP_TOPIC_SLAM_INFO;
-  double ack_timeout = 30.0;  // s of wall time for one answer in lockstep
-  uint64_t max_frames = 0;    // stop after this many frames; 0 = no limit
+  // s of wall time for one answer in lockstep; 0 waits as long as it takes (the SLAM holds
+  // simulated time between evaluations).
+  double ack_timeout = 0.0;
+  uint64_t max_frames = 0;  // stop after this many frames; 0 = no limit
 };
 
 // Publishes a recorded sequence (tum:, images:). Stamps are the recording's, shifted on each

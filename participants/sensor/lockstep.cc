@@ -8,7 +8,7 @@
 namespace evoloop {
 
 LockstepGate::LockstepGate(dds::Participant& participant, const std::string& ack_topic)
-    : acks_(participant, ack_topic, dds::QosPreset::kSensorStream,
+    : acks_(participant, ack_topic, dds::QosPreset::kFrameRecord,
             {[this](const evoloop_msgs::msg::SlamInfo& info, const dds::WriterId&) {
                std::lock_guard<std::mutex> lock(mutex_);
                newest_ack_ns_ = std::max(newest_ack_ns_, ToNanoseconds(info.header().stamp()));
@@ -29,12 +29,13 @@ std::unique_ptr<LockstepGate> LockstepGate::WhenConsumerArrives(dds::Participant
 
 bool LockstepGate::WaitForAck(int64_t stamp_ns, std::chrono::milliseconds timeout,
                               ShutdownSignal& shutdown, const std::function<void()>& resend) {
+  const bool forever = timeout.count() <= 0;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   auto next_resend = std::chrono::steady_clock::now() + std::chrono::seconds(1);
   std::unique_lock<std::mutex> lock(mutex_);
   while (newest_ack_ns_ < stamp_ns) {
     const auto now = std::chrono::steady_clock::now();
-    if (shutdown.Requested() || now >= deadline) return false;
+    if (shutdown.Requested() || (!forever && now >= deadline)) return false;
     if (resend && now >= next_resend) {
       lock.unlock();
       resend();

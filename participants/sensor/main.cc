@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 1000.0));
   app.add_option("--frames", timing.max_frames, "stop after this many frames (0: no limit)");
   app.add_option("--lockstep-topic", timing.ack_topic, "SlamInfo topic that answers each frame");
-  app.add_option("--lockstep-timeout", timing.ack_timeout, "s to wait for one answer")
+  app.add_option("--lockstep-timeout", timing.ack_timeout,
+                 "s to wait for one answer (0: as long as it takes)")
       ->check(CLI::Range(0.001, 1e6));
   app.add_option("--preset", preset, "sim world: easy, lab or hard");
   app.add_option("--world", world_file, "sim world file (YAML: preset and knobs)");

@@ -27,6 +27,7 @@
 namespace evoloop {
 namespace {
 
+using evoloop::testing::kDiscoveryTimeout;
 using evoloop::testing::Process;
 using std::chrono::milliseconds;
 using OdometryType = nav_msgs::msg::OdometryPubSubType;
@@ -138,8 +139,8 @@ SimRun RunOneTurnInSimulatedTime(const std::vector<std::string>& base_args) {
   dds::Writer<evoloop_msgs::msg::EpisodeCommandPubSubType> commands(
       p, EVOLOOP_TOPIC_EPISODE_COMMAND, dds::QosPreset::kCommand);
   SimRun run;
-  EXPECT_TRUE(clock.WaitForReaders(1, milliseconds(10000)));
-  EXPECT_TRUE(observer.truth_reader().WaitForWriters(1, milliseconds(10000)));
+  EXPECT_TRUE(clock.WaitForReaders(1, kDiscoveryTimeout));
+  EXPECT_TRUE(observer.truth_reader().WaitForWriters(1, kDiscoveryTimeout));
   int64_t t = 1'000'000'000;
   rosgraph_msgs::msg::Clock tick;
   // The first tick may be lost to discovery on the far side: repeat it until answered.
@@ -266,8 +267,8 @@ TEST(BaseProcessTest, EstopAbortsTheEpisodeAndBadCommandsAreDropped) {
                                                    dds::QosPreset::kCommand);
   dds::Writer<geometry_msgs::msg::TwistPubSubType> cmd_vel(p, EVOLOOP_TOPIC_CMD_VEL,
                                                            dds::QosPreset::kCommand);
-  ASSERT_TRUE(cmd_vel.WaitForReaders(1, milliseconds(10000)));
-  ASSERT_TRUE(estop.WaitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(cmd_vel.WaitForReaders(1, kDiscoveryTimeout));
+  ASSERT_TRUE(estop.WaitForReaders(1, kDiscoveryTimeout));
 
   // NaN and out-of-limit commands: dropped, the base keeps running and does not move.
   geometry_msgs::msg::Twist twist;

@@ -26,6 +26,7 @@
 namespace evoloop {
 namespace {
 
+using evoloop::testing::kDiscoveryTimeout;
 using evoloop::testing::Process;
 using std::chrono::milliseconds;
 
@@ -42,7 +43,7 @@ TEST(SlamClosedLoopTest, ThreeTurnsCloseLoopsOnlyBetweenViewsThatOverlap) {
   std::map<int64_t, double> true_yaw;
   std::optional<evoloop_msgs::msg::EpisodeStatus> status;
   dds::Reader<evoloop_msgs::msg::SlamInfoPubSubType> info_reader(
-      p, EVOLOOP_TOPIC_SLAM_INFO, dds::QosPreset::kSensorStream,
+      p, EVOLOOP_TOPIC_SLAM_INFO, dds::QosPreset::kFrameRecord,
       {[&](const evoloop_msgs::msg::SlamInfo& m, const dds::WriterId&) {
          std::lock_guard<std::mutex> lock(mutex);
          infos[ToNanoseconds(m.header().stamp())] = m;
@@ -65,7 +66,10 @@ TEST(SlamClosedLoopTest, ThreeTurnsCloseLoopsOnlyBetweenViewsThatOverlap) {
        {}});
   dds::Writer<evoloop_msgs::msg::EpisodeCommandPubSubType> commands(
       p, EVOLOOP_TOPIC_EPISODE_COMMAND, dds::QosPreset::kCommand);
-  ASSERT_TRUE(commands.WaitForReaders(1, milliseconds(10000)));
+  ASSERT_TRUE(commands.WaitForReaders(1, kDiscoveryTimeout));
+  // rt/slam/info is volatile: a reader that matches the SLAM late misses the first answers.
+  ASSERT_TRUE(info_reader.WaitForWriters(1, kDiscoveryTimeout));
+  ASSERT_TRUE(truth.WaitForWriters(1, kDiscoveryTimeout));
   evoloop_msgs::msg::EpisodeCommand command;
   command.robot_id("r1");
   command.episode_id("paper");

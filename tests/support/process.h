@@ -17,6 +17,10 @@ extern char** environ;
 
 namespace evoloop::testing {
 
+// How long a test waits for discovery to match its endpoints with another process's. Generous:
+// on a loaded, shared machine discovery can take seconds. It bounds a wait; it asserts no timing.
+inline constexpr std::chrono::milliseconds kDiscoveryTimeout{30000};
+
 // The folder of evoloop's executables: $EVOLOOP_BIN (set by ctest), else build/bin.
 inline std::string BinDir() {
   const char* bin = std::getenv("EVOLOOP_BIN");
