@@ -1,0 +1,364 @@
+#include "ga/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace evoloop::ga {
+namespace {
+
+const std::vector<std::string> kTopKeys = {"ga", "extended", "extended_genes", "fitness",
+                                           "evaluation"};
+const std::vector<std::string> kGaKeys = {
+    "population", "generations", "tournament_size", "crossover_probability", "mutation_probability",
+    "elitism",    "seed"};
+const std::vector<std::string> kGeneKeys = {"name", "min", "max", "integer", "bits"};
+const std::vector<std::string> kFitnessKeys = {"kind", "false_positive_penalty"};
+const std::vector<std::string> kEvaluationKeys = {"timeout_s", "max_attempts"};
+
+std::string Join(const std::vector<std::string>& words) {
+  std::string text;
+  for (const std::string& w : words) text += (text.empty() ? "" : ", ") + w;
+  return text;
+}
+
+// Reads typed values out of a YAML tree, naming the file, line and key in every error and
+// remembering each key's line for errors found later by Validate.
+class YamlReader {
+ public:
+  explicit YamlReader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& what) const {
+    throw std::invalid_argument(Where(node) + key + ": " + what);
+  }
+
+  // Throws for a node that is not a mapping, for duplicate keys and for keys not in `known`.
+  void CheckMap(const YAML::Node& map, const std::string& path,
+                const std::vector<std::string>& known) {
+    if (!map.IsMap()) {
+      Fail(map, path.empty() ? "top level" : path, "expected a mapping with keys " + Join(known));
+    }
+    std::set<std::string> seen;
+    for (const auto& entry : map) {
+      const YAML::Node key_node = entry.first;  // a copy: the iterator's value is a temporary
+      if (!key_node.IsScalar()) Fail(key_node, path, "keys must be plain names");
+      const std::string& name = key_node.Scalar();
+      const std::string key = path.empty() ? name : path + "." + name;
+      bool is_known = false;
+      for (const std::string& k : known) is_known = is_known || k == name;
+      if (!is_known) Fail(key_node, key, "unknown key (known: " + Join(known) + ")");
+      if (!seen.insert(name).second) Fail(key_node, key, "key given twice");
+      lines_[key] = key_node.Mark().line + 1;
+    }
+  }
+
+  int Int(const YAML::Node& node, const std::string& key) const {
+    const std::string text = ScalarText(node, key, "an integer");
+    long long value = 0;
+    if (!ParseWhole(text, &value) || value < INT_MIN || value > INT_MAX) {
+      Fail(node, key, "expected an integer, got '" + text + "'");
+    }
+    return static_cast<int>(value);
+  }
+
+  uint64_t Uint64(const YAML::Node& node, const std::string& key) const {
+    const std::string text = ScalarText(node, key, "an unsigned integer");
+    uint64_t value = 0;
+    if (!ParseWhole(text, &value)) {
+      Fail(node, key, "expected an unsigned 64-bit integer, got '" + text + "'");
+    }
+    return value;
+  }
+
+  double Double(const YAML::Node& node, const std::string& key) const {
+    const std::string text = ScalarText(node, key, "a number");
+    // YAML's spellings of the special values; Validate then names the key.
+    if (text == ".nan" || text == ".NaN" || text == ".NAN") return std::nan("");
+    for (const char* inf : {".inf", ".Inf", ".INF"}) {
+      if (text == inf || text == std::string("+") + inf) return HUGE_VAL;
+      if (text == std::string("-") + inf) return -HUGE_VAL;
+    }
+    double value = 0;
+    if (!ParseWhole(text, &value)) Fail(node, key, "expected a number, got '" + text + "'");
+    return value;
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& key) const {
+    const std::string text = ScalarText(node, key, "true or false");
+    bool value = false;
+    if (!YAML::convert<bool>::decode(node, value)) {
+      Fail(node, key, "expected true or false, got '" + text + "'");
+    }
+    return value;
+  }
+
+  std::string String(const YAML::Node& node, const std::string& key) const {
+    return ScalarText(node, key, "a string");
+  }
+
+  // "origin:line: " for the key, when its line is known.
+  std::string WhereKey(const std::string& key) const {
+    const auto it = lines_.find(key);
+    return it == lines_.end() ? origin_ + ": " : origin_ + ":" + std::to_string(it->second) + ": ";
+  }
+
+ private:
+  std::string Where(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    if (mark.is_null()) return origin_ + ": ";
+    return origin_ + ":" + std::to_string(mark.line + 1) + ": ";
+  }
+
+  std::string ScalarText(const YAML::Node& node, const std::string& key,
+                         const std::string& expected) const {
+    if (!node.IsScalar()) {
+      Fail(node, key,
+           "expected " + expected + ", got " + (node.IsNull() ? "nothing" : "a list or mapping"));
+    }
+    return node.Scalar();
+  }
+
+  template <typename T>
+  static bool ParseWhole(const std::string& text, T* value) {
+    const char* begin = text.data();
+    const char* end = begin + text.size();
+    if (begin != end && *begin == '+') ++begin;  // YAML allows an explicit sign
+    const auto result = std::from_chars(begin, end, *value);
+    return result.ec == std::errc() && result.ptr == end && begin != end;
+  }
+
+  std::string origin_;
+  std::map<std::string, int> lines_;
+};
+
+void ReadGa(YamlReader& reader, const YAML::Node& node, GaOptions* ga) {
+  reader.CheckMap(node, "ga", kGaKeys);
+  if (node["population"]) ga->population = reader.Int(node["population"], "ga.population");
+  if (node["generations"]) ga->generations = reader.Int(node["generations"], "ga.generations");
+  if (node["tournament_size"]) {
+    ga->tournament_size = reader.Int(node["tournament_size"], "ga.tournament_size");
+  }
+  if (node["crossover_probability"]) {
+    ga->crossover_probability =
+        reader.Double(node["crossover_probability"], "ga.crossover_probability");
+  }
+  if (node["mutation_probability"]) {
+    ga->mutation_probability =
+        reader.Double(node["mutation_probability"], "ga.mutation_probability");
+  }
+  if (node["elitism"]) ga->elitism = reader.Bool(node["elitism"], "ga.elitism");
+  if (node["seed"]) ga->seed = reader.Uint64(node["seed"], "ga.seed");
+}
+
+// A given list replaces the default genes as a whole, so genes can be dropped as well as added.
+std::vector<GeneRange> ReadGenes(YamlReader& reader, const YAML::Node& node) {
+  if (!node.IsSequence() && !node.IsNull()) {
+    reader.Fail(node, "extended_genes", "expected a list of {name, min, max, integer, bits}");
+  }
+  std::vector<GeneRange> genes;
+  for (size_t i = 0; node.IsSequence() && i < node.size(); ++i) {
+    const std::string key = "extended_genes[" + std::to_string(i) + "]";
+    const YAML::Node item = node[i];
+    reader.CheckMap(item, key, kGeneKeys);
+    for (const char* required : {"name", "min", "max"}) {
+      if (!item[required]) reader.Fail(item, key + "." + required, "missing");
+    }
+    GeneRange gene;
+    gene.name = reader.String(item["name"], key + ".name");
+    gene.min = reader.Double(item["min"], key + ".min");
+    gene.max = reader.Double(item["max"], key + ".max");
+    if (item["integer"]) gene.integer = reader.Bool(item["integer"], key + ".integer");
+    if (item["bits"]) gene.bits = reader.Int(item["bits"], key + ".bits");
+    genes.push_back(gene);
+  }
+  return genes;
+}
+
+void ReadFitness(YamlReader& reader, const YAML::Node& node, FitnessOptions* fitness) {
+  reader.CheckMap(node, "fitness", kFitnessKeys);
+  if (node["kind"]) {
+    const std::string name = reader.String(node["kind"], "fitness.kind");
+    try {
+      fitness->kind = ParseFitness(name);
+    } catch (const std::invalid_argument& e) {
+      reader.Fail(node["kind"], "fitness.kind", e.what());
+    }
+  }
+  if (node["false_positive_penalty"]) {
+    fitness->false_positive_penalty =
+        reader.Double(node["false_positive_penalty"], "fitness.false_positive_penalty");
+  }
+}
+
+void ReadEvaluation(YamlReader& reader, const YAML::Node& node, EvaluationOptions* evaluation) {
+  reader.CheckMap(node, "evaluation", kEvaluationKeys);
+  if (node["timeout_s"]) {
+    evaluation->timeout_s = reader.Double(node["timeout_s"], "evaluation.timeout_s");
+  }
+  if (node["max_attempts"]) {
+    evaluation->max_attempts = reader.Int(node["max_attempts"], "evaluation.max_attempts");
+  }
+}
+
+std::string Got(double v) { return " (got " + FormatDouble(v) + ")"; }
+std::string Got(long long v) { return " (got " + std::to_string(v) + ")"; }
+std::string Got(int v) { return Got(static_cast<long long>(v)); }
+
+void CheckProbability(double p, const std::string& key) {
+  if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument(key + " must be in [0, 1]" + Got(p));
+}
+
+std::string Quoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+bool operator==(const GaOptions& a, const GaOptions& b) {
+  return a.population == b.population && a.generations == b.generations &&
+         a.tournament_size == b.tournament_size &&
+         a.crossover_probability == b.crossover_probability &&
+         a.mutation_probability == b.mutation_probability && a.elitism == b.elitism &&
+         a.seed == b.seed;
+}
+
+bool operator==(const FitnessOptions& a, const FitnessOptions& b) {
+  return a.kind == b.kind && a.false_positive_penalty == b.false_positive_penalty;
+}
+
+bool operator==(const EvaluationOptions& a, const EvaluationOptions& b) {
+  return a.timeout_s == b.timeout_s && a.max_attempts == b.max_attempts;
+}
+
+bool operator==(const GaConfig& a, const GaConfig& b) {
+  return a.ga == b.ga && a.extended == b.extended && a.extended_genes == b.extended_genes &&
+         a.fitness == b.fitness && a.evaluation == b.evaluation;
+}
+
+GaConfig DefaultConfig() { return GaConfig{}; }
+
+void Validate(const GaOptions& options) {
+  if (options.population < 2) {
+    throw std::invalid_argument("ga.population must be at least 2" + Got(options.population));
+  }
+  if (options.generations < 1) {
+    throw std::invalid_argument("ga.generations must be at least 1" + Got(options.generations));
+  }
+  const long long total = static_cast<long long>(options.population) * options.generations;
+  if (total > INT_MAX) {
+    throw std::invalid_argument("ga.population * ga.generations must be at most " +
+                                std::to_string(INT_MAX) + Got(total));
+  }
+  if (options.tournament_size < 1 || options.tournament_size > options.population) {
+    throw std::invalid_argument("ga.tournament_size must be in 1..ga.population (" +
+                                std::to_string(options.population) + ")" +
+                                Got(options.tournament_size));
+  }
+  CheckProbability(options.crossover_probability, "ga.crossover_probability");
+  CheckProbability(options.mutation_probability, "ga.mutation_probability");
+}
+
+void Validate(const GaConfig& config) {
+  Validate(config.ga);
+  ChromosomeLayout::Extended(config.extended_genes);  // throws naming extended_genes[i]
+  try {
+    FitnessName(config.fitness.kind);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("fitness.kind: ") + e.what());
+  }
+  const double penalty = config.fitness.false_positive_penalty;
+  if (!(std::isfinite(penalty) && penalty >= 0)) {
+    throw std::invalid_argument("fitness.false_positive_penalty must be finite and >= 0" +
+                                Got(penalty));
+  }
+  const double timeout = config.evaluation.timeout_s;
+  if (!(std::isfinite(timeout) && timeout > 0)) {
+    throw std::invalid_argument("evaluation.timeout_s must be finite and > 0" + Got(timeout));
+  }
+  if (config.evaluation.max_attempts < 1) {
+    throw std::invalid_argument("evaluation.max_attempts must be at least 1" +
+                                Got(config.evaluation.max_attempts));
+  }
+}
+
+GaConfig ParseConfig(const std::string& yaml_text, const std::string& origin) {
+  YamlReader reader(origin);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    const std::string line = e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
+    throw std::invalid_argument(origin + line + ": " + e.msg);
+  }
+  GaConfig config = DefaultConfig();
+  if (root.IsNull()) {
+    Validate(config);
+    return config;
+  }
+  reader.CheckMap(root, "", kTopKeys);
+  if (root["ga"]) ReadGa(reader, root["ga"], &config.ga);
+  if (root["extended"]) config.extended = reader.Bool(root["extended"], "extended");
+  if (root["extended_genes"]) config.extended_genes = ReadGenes(reader, root["extended_genes"]);
+  if (root["fitness"]) ReadFitness(reader, root["fitness"], &config.fitness);
+  if (root["evaluation"]) ReadEvaluation(reader, root["evaluation"], &config.evaluation);
+  try {
+    Validate(config);
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    const std::string key = message.substr(0, message.find_first_of(" :"));
+    throw std::invalid_argument(reader.WhereKey(key) + message);
+  }
+  return config;
+}
+
+GaConfig LoadConfig(const std::string& yaml_path) {
+  std::ifstream file(yaml_path);
+  if (!file) throw std::invalid_argument(yaml_path + ": cannot open the GA config file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (file.bad()) throw std::invalid_argument(yaml_path + ": cannot read the GA config file");
+  return ParseConfig(text.str(), yaml_path);
+}
+
+std::string ToYaml(const GaConfig& config) {
+  const GaOptions& ga = config.ga;
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << "ga:\n"
+      << "  population: " << ga.population << "\n"
+      << "  generations: " << ga.generations << "\n"
+      << "  tournament_size: " << ga.tournament_size << "\n"
+      << "  crossover_probability: " << FormatDouble(ga.crossover_probability) << "\n"
+      << "  mutation_probability: " << FormatDouble(ga.mutation_probability) << "\n"
+      << "  elitism: " << (ga.elitism ? "true" : "false") << "\n"
+      << "  seed: " << ga.seed << "\n"
+      << "extended: " << (config.extended ? "true" : "false") << "\n"
+      << "extended_genes:" << (config.extended_genes.empty() ? " []" : "") << "\n";
+  for (const GeneRange& gene : config.extended_genes) {
+    out << "  - {name: " << Quoted(gene.name) << ", min: " << FormatDouble(gene.min)
+        << ", max: " << FormatDouble(gene.max) << ", integer: " << (gene.integer ? "true" : "false")
+        << ", bits: " << gene.bits << "}\n";
+  }
+  out << "fitness:\n"
+      << "  kind: " << FitnessName(config.fitness.kind) << "\n"
+      << "  false_positive_penalty: " << FormatDouble(config.fitness.false_positive_penalty) << "\n"
+      << "evaluation:\n"
+      << "  timeout_s: " << FormatDouble(config.evaluation.timeout_s) << "\n"
+      << "  max_attempts: " << config.evaluation.max_attempts << "\n";
+  return out.str();
+}
+
+}  // namespace evoloop::ga
