@@ -1,6 +1,7 @@
 #ifndef EVOLOOP_BASE_BACKEND_H_
 #define EVOLOOP_BASE_BACKEND_H_
 
+#include <cstdint>
 #include <optional>
 
 #include "base/types.h"
@@ -19,6 +20,9 @@ class BaseBackend {
   virtual Velocity odometry_velocity() const = 0;
   // The true pose where the backend knows it (the simulator), else nothing.
   virtual std::optional<Pose2> true_pose() const = 0;
+  // Puts a simulated robot back at its start pose, odometry zeroed, noise drawn afresh from
+  // noise_seed. False where the drive cannot (real hardware): the robot stays where it is.
+  virtual bool Reset(uint64_t /*noise_seed*/) { return false; }
 };
 
 }  // namespace evoloop::base

@@ -1,6 +1,7 @@
 #ifndef EVOLOOP_BASE_EPISODE_H_
 #define EVOLOOP_BASE_EPISODE_H_
 
+#include <cstdint>
 #include <string>
 
 #include "base/types.h"
@@ -12,6 +13,10 @@ struct EpisodePlan {
   double turns = 3.0;            // full turns; negative turns clockwise (the paper: 3)
   double angular_speed = 0.314;  // rad/s, magnitude (the paper: 3 turns in about 60 s)
   double settle_time = 0.0;      // s
+  // Simulated bases: start from the start pose with fresh odometry noise drawn from noise_seed
+  // (every evaluation under the same conditions). Real bases ignore it.
+  bool reset_simulation = false;
+  uint64_t noise_seed = 0;
 };
 
 enum class EpisodePhase { kIdle, kSettling, kTurning, kDone, kAborted };

@@ -19,10 +19,28 @@ Pose2 Integrate(const Pose2& pose, const Velocity& v, double dt) {
   return out;
 }
 
-SimBackend::SimBackend(const SimBackendOptions& options)
-    : options_(options), engine_(options.seed), truth_(options.start), odometry_(options.start) {
+namespace {
+
+// SplitMix64's finaliser: spreads (seed, noise_seed) over the whole engine state space.
+uint64_t Mix(uint64_t seed, uint64_t noise_seed) {
+  uint64_t z = seed + 0x9e3779b97f4a7c15ull * (noise_seed + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+SimBackend::SimBackend(const SimBackendOptions& options) : options_(options) { Reset(0); }
+
+bool SimBackend::Reset(uint64_t noise_seed) {
+  engine_.seed(noise_seed == 0 ? options_.seed : Mix(options_.seed, noise_seed));
+  truth_ = options_.start;
+  odometry_ = options_.start;
+  measured_ = Velocity{};
   linear_scale_ = 1.0 + options_.noise.linear_scale_error * Gaussian();
   angular_scale_ = 1.0 + options_.noise.angular_scale_error * Gaussian();
+  return true;
 }
 
 double SimBackend::Gaussian() {

@@ -33,6 +33,9 @@ class SimBackend : public BaseBackend {
   Pose2 odometry_pose() const override { return odometry_; }
   Velocity odometry_velocity() const override { return measured_; }
   std::optional<Pose2> true_pose() const override { return truth_; }
+  // As freshly constructed; noise_seed 0 gives exactly the constructed state, others a
+  // different (but reproducible) noise stream mixed from the seed and noise_seed.
+  bool Reset(uint64_t noise_seed) override;
 
  private:
   double Gaussian();  // standard normal from the seeded engine, portable across libraries

@@ -5,14 +5,17 @@
 # usage: launch_scripts/robot.sh --sim [--lockstep] [options]
 #        launch_scripts/robot.sh --backend tum:DIR|images:DIR|freenect [options]
 #   --sim               simulated robot: base (kinematics, odometry drift) + rendered camera
-#   --lockstep          simulated time, one frame at a time after the consumer's answer
-#                       (deterministic; as fast as the machine goes)
+#   --lockstep          simulated time, one frame at a time after the SLAM's answer
+#                       (deterministic; as fast as the machine goes; camera at 1 Hz unless
+#                       --rate is given: RTAB-Map's detection rate, so every frame is processed)
 #   --robot-id ID       default: robot
+#   --namespace NS      robot-local topics under rt/NS/ (several robots on one domain)
 #   --preset P          sim world: easy, lab (default) or hard
 #   --world FILE        sim world file; --textures DIR: poster images; --seed N
 #   --rate HZ           camera rate (sim default 30)
 #   --params FILE       SLAM parameters (RTAB-Map ini); --slam-arg ARG passes one more argument
-#   --domain ID, --profile FILE, --localhost   DDS settings, passed to every participant
+#   --domain ID, --profile FILE, --localhost, --transport shm|udp   DDS settings, passed to
+#                       every participant
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
@@ -30,11 +33,11 @@ while [ $# -gt 0 ]; do
     --lockstep) lockstep=1; shift ;;
     --robot-id) robot_id=${2:?}; shift 2 ;;
     --preset|--world|--textures|--seed|--rate) sensor_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
-    --domain|--profile) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --namespace|--domain|--profile|--transport) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --params) slam_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --slam-arg) slam_args+=("${2:?--slam-arg needs a value}"); shift 2 ;;
     --localhost) dds_args+=("$1"); shift ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "robot.sh: error: unknown option '$1' (see launch_scripts/robot.sh --help)" >&2; exit 2 ;;
   esac
 done
@@ -51,6 +54,11 @@ stop() {
 }
 trap 'stop; exit 130' INT TERM
 
+if [ "$lockstep" = 1 ]; then
+  slam_args+=(--lockstep)
+  case " ${sensor_args[*]} " in *" --rate "*) ;; *) sensor_args+=(--rate 1) ;; esac
+fi
+slam_args+=(--backend "$backend")
 if [ "$backend" = sim ]; then
   base_time=wall sensor_time=real
   if [ "$lockstep" = 1 ]; then base_time=sim sensor_time=lockstep; fi

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -289,6 +290,19 @@ camera::RgbdFrame Renderer::Render(const RobotPose& pose, double angular_speed,
                  sensor_->Gain(view_mean, frame_index), frame_index, frame.rgb);
   sensor_->Depth(z, frame_index, frame.depth);
   return frame;
+}
+
+uint64_t PoseNoiseIndex(const RobotPose& pose, double angular_speed) {
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a over the bits of the pose
+  for (double v : {pose.x, pose.y, pose.yaw, angular_speed}) {
+    uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int i = 0; i < 8; ++i) {
+      h ^= (bits >> (8 * i)) & 0xff;
+      h *= 0x100000001b3ull;
+    }
+  }
+  return h;
 }
 
 }  // namespace evoloop::sim

@@ -48,6 +48,11 @@ class Renderer {
   std::unique_ptr<SensorModel> sensor_;
 };
 
+// A frame index for Render that depends on the pose alone: frames rendered from the same pose
+// (an episode started again from the same start) get the same sensor noise, whatever ran
+// before. The cost: a camera standing still sees the same noise in every frame.
+uint64_t PoseNoiseIndex(const RobotPose& pose, double angular_speed);
+
 }  // namespace evoloop::sim
 
 #endif  // EVOLOOP_SIM_RENDERER_H_

@@ -26,8 +26,8 @@ BaseNode::BaseNode(dds::Participant& participant, std::unique_ptr<base::BaseCont
                    const BaseNodeOptions& options)
     : options_(options),
       controller_(std::move(controller)),
-      odom_(participant, EVOLOOP_TOPIC_ODOM, dds::QosPreset::kSensorStream),
-      ground_truth_(participant, EVOLOOP_TOPIC_GROUND_TRUTH, dds::QosPreset::kSensorStream),
+      odom_(participant, EVOLOOP_TOPIC_ODOM, dds::QosPreset::kFrameRecord),
+      ground_truth_(participant, EVOLOOP_TOPIC_GROUND_TRUTH, dds::QosPreset::kFrameRecord),
       status_(participant, EVOLOOP_TOPIC_EPISODE_STATUS, dds::QosPreset::kLatestState),
       cmd_vel_(participant, EVOLOOP_TOPIC_CMD_VEL, dds::QosPreset::kCommand,
                {[this](const auto& m, const auto&) { OnCmdVel(m); }, {}}),
@@ -90,7 +90,8 @@ void BaseNode::OnEpisodeCommand(const evoloop_msgs::msg::EpisodeCommand& command
         break;
       }
       const base::EpisodePlan plan{command.plan().turns(), command.plan().angular_speed(),
-                                   command.plan().settle_time()};
+                                   command.plan().settle_time(), command.plan().reset_simulation(),
+                                   command.plan().noise_seed()};
       std::string why;
       if (controller_->StartEpisode(command.episode_id(), plan, wall, &why)) {
         commander_ = from;
@@ -161,6 +162,14 @@ void BaseNode::OnClock(const rosgraph_msgs::msg::Clock& clock) {
     StepLocked((target - sim_time_ns_) * 1e-9, target, false);
     sim_time_ns_ = target;
   }
+  // Every tick of an episode (and the first after its end) gets a status stamped with it, so
+  // that a consumer of the frames (the SLAM's evaluation) knows for each frame whether the
+  // episode still ran at its stamp: what makes an evaluation in lockstep deterministic.
+  const base::EpisodeReport r = controller_->episode();
+  const bool running =
+      r.phase == base::EpisodePhase::kSettling || r.phase == base::EpisodePhase::kTurning;
+  if (running || episode_ran_at_last_tick_) PublishStatusLocked(target, true);
+  episode_ran_at_last_tick_ = running;
 }
 
 void BaseNode::StepLocked(double dt, int64_t stamp_ns, bool publish_odometry) {

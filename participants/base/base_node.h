@@ -62,6 +62,7 @@ class BaseNode {
   double last_progress_time_ = -1e300;
   int64_t sim_time_ns_ = -1;  // last clock time reached; -1 before the first clock
   int64_t grid_ns_ = 0;       // next 50 Hz step time in simulated time
+  bool episode_ran_at_last_tick_ = false;
 
   dds::Writer<nav_msgs::msg::OdometryPubSubType> odom_;
   dds::Writer<nav_msgs::msg::OdometryPubSubType> ground_truth_;

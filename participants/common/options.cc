@@ -4,8 +4,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 
 #include "participants/common/errors.h"
+#include "participants/common/topic_names.h"
 
 namespace evoloop::dds {
 namespace {
@@ -43,6 +45,8 @@ void AddDdsFlags(CLI::App& app, DdsFlags& flags) {
       ->check(CLI::IsMember({"shm", "udp"}));
   app.add_flag("--localhost", flags.localhost_only,
                "UDP on 127.0.0.1 only (also ROS_LOCALHOST_ONLY=1)");
+  app.add_option("--namespace", flags.topic_namespace,
+                 "robot-local topics under rt/NAMESPACE/ (several robots on one domain)");
 }
 
 ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::string& name) {
@@ -68,7 +72,25 @@ ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::s
   options.transport =
       flags.transport == "udp" ? Transport::kUdpOnly : Transport::kSharedMemoryAndUdp;
   options.localhost_only = flags.localhost_only || Env("ROS_LOCALHOST_ONLY") == "1";
+  const std::regex valid_namespace("[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*");
+  if (!flags.topic_namespace.empty() && !std::regex_match(flags.topic_namespace, valid_namespace)) {
+    throw Error("namespace '" + flags.topic_namespace +
+                "' is not a ROS 2 name (letters, digits, _ and /, starting with a letter)");
+  }
+  options.topic_namespace = flags.topic_namespace;
   return options;
+}
+
+std::string NamespacedTopic(const std::string& ns, const std::string& topic) {
+  static const char* const kFleetWide[] = {EVOLOOP_TOPIC_EVALUATION_REQUEST,
+                                           EVOLOOP_TOPIC_EVALUATION_RESULT,
+                                           EVOLOOP_TOPIC_ROBOT_STATUS, EVOLOOP_TOPIC_GA_PROGRESS};
+  const std::string prefix = "rt/";
+  if (ns.empty() || topic.compare(0, prefix.size(), prefix) != 0) return topic;
+  for (const char* fleet : kFleetWide) {
+    if (topic == fleet) return topic;
+  }
+  return prefix + ns + "/" + topic.substr(prefix.size());
 }
 
 }  // namespace evoloop::dds

@@ -21,6 +21,9 @@ struct ParticipantOptions {
   std::string profile_file;  // Fast DDS XML profiles; empty = built-in transports below
   Transport transport = Transport::kSharedMemoryAndUdp;
   bool localhost_only = false;  // UDP on 127.0.0.1 only (as ROS_LOCALHOST_ONLY=1)
+  // Robot-local topics go under rt/<namespace>/... (as a ROS 2 node namespace), so that
+  // several robots share one domain; the fleet-wide evaluation topics stay where they are.
+  std::string topic_namespace;
 };
 
 // Command-line values before they are resolved against the environment.
@@ -29,14 +32,20 @@ struct DdsFlags {
   std::string profile_file;
   std::string transport = "shm";
   bool localhost_only = false;
+  std::string topic_namespace;
 };
 
-// Adds --domain, --profile, --transport and --localhost to an application.
+// Adds --domain, --profile, --transport, --localhost and --namespace to an application.
 void AddDdsFlags(CLI::App& app, DdsFlags& flags);
 
 // Applies ROS_DOMAIN_ID, FASTRTPS_DEFAULT_PROFILES_FILE and ROS_LOCALHOST_ONLY where a flag was
 // not given, and checks the result. Throws dds::Error with a one-line message.
 ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::string& name);
+
+// The DDS name of topic for a participant in namespace ns: "rt/camera/rgb/image_raw" becomes
+// "rt/r1/camera/rgb/image_raw" in namespace "r1". The fleet-wide topics (evaluation requests
+// and results, robot status, GA progress) are the same in every namespace.
+std::string NamespacedTopic(const std::string& ns, const std::string& topic);
 
 // The largest domain id whose ports fit in 16 bits with Fast DDS's default port mapping.
 constexpr int kMaxDomainId = 232;

@@ -73,7 +73,8 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-fdds::Topic* Participant::GetTopic(const std::string& name, fdds::TypeSupport type) {
+fdds::Topic* Participant::GetTopic(const std::string& local_name, fdds::TypeSupport type) {
+  const std::string name = NamespacedTopic(options_.topic_namespace, local_name);
   std::lock_guard<std::mutex> lock(topics_mutex_);
   if (auto it = topics_.find(name); it != topics_.end()) {
     if (it->second->get_type_name() != type.get_type_name()) {

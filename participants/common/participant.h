@@ -25,8 +25,9 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  // The topic of that name, created with the given type on first use. Throws dds::Error when
-  // the name is already used with another type.
+  // The topic of that name (in the participant's namespace, see NamespacedTopic), created with
+  // the given type on first use. Throws dds::Error when the name is already used with another
+  // type.
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& name,
                                           eprosima::fastdds::dds::TypeSupport type);
 

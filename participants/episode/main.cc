@@ -2,8 +2,8 @@
 // it alive with heartbeats, prints its progress and exits 0 when it is done; 1 when it is
 // refused, aborted or times out. Ctrl-C aborts the episode. What the robot-side evaluation does
 // for each GA candidate, usable by hand.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <mutex>
@@ -33,9 +33,12 @@ struct EpisodeOptions {
   double angular_speed = 0.314;
   double settle_time = 0.0;
   double timeout = 300.0;  // s of wall time
+  bool reset_simulation = false;
+  uint64_t noise_seed = 0;
 };
 
-evoloop_msgs::msg::EpisodeCommand Command(const EpisodeOptions& o, evoloop_msgs::msg::EpisodeCommandKind kind) {
+evoloop_msgs::msg::EpisodeCommand Command(const EpisodeOptions& o,
+                                          evoloop_msgs::msg::EpisodeCommandKind kind) {
   evoloop_msgs::msg::EpisodeCommand c;
   c.header().stamp(ToRosTime(WallNowNs()));
   c.robot_id(o.robot_id);
@@ -45,10 +48,13 @@ evoloop_msgs::msg::EpisodeCommand Command(const EpisodeOptions& o, evoloop_msgs:
   c.plan().turns(o.turns);
   c.plan().angular_speed(o.angular_speed);
   c.plan().settle_time(o.settle_time);
+  c.plan().reset_simulation(o.reset_simulation);
+  c.plan().noise_seed(o.noise_seed);
   return c;
 }
 
-int Run(const dds::ParticipantOptions& dds_options, const EpisodeOptions& o, ShutdownSignal& shutdown) {
+int Run(const dds::ParticipantOptions& dds_options, const EpisodeOptions& o,
+        ShutdownSignal& shutdown) {
   dds::Participant participant(dds_options);
   std::mutex mutex;
   std::optional<evoloop_msgs::msg::EpisodeStatus> latest;
@@ -58,9 +64,10 @@ int Run(const dds::ParticipantOptions& dds_options, const EpisodeOptions& o, Shu
     std::lock_guard<std::mutex> lock(mutex);
     latest = s;
   };
-  dds::Reader<StatusType> status(participant, EVOLOOP_TOPIC_EPISODE_STATUS, dds::QosPreset::kLatestState,
-                                 callbacks);
-  dds::Writer<CommandType> commands(participant, EVOLOOP_TOPIC_EPISODE_COMMAND, dds::QosPreset::kCommand);
+  dds::Reader<StatusType> status(participant, EVOLOOP_TOPIC_EPISODE_STATUS,
+                                 dds::QosPreset::kLatestState, callbacks);
+  dds::Writer<CommandType> commands(participant, EVOLOOP_TOPIC_EPISODE_COMMAND,
+                                    dds::QosPreset::kCommand);
   if (!commands.WaitForReaders(1, std::chrono::seconds(10))) {
     spdlog::error("no base answers on domain {} within 10 s", dds_options.domain_id);
     return 1;
@@ -83,8 +90,8 @@ int Run(const dds::ParticipantOptions& dds_options, const EpisodeOptions& o, Shu
     }
     // Until the base reports on this episode, (re)send the start; a repeat is harmless.
     acknowledged = acknowledged || s.has_value();
-    commands.Write(Command(o, acknowledged ? evoloop_msgs::msg::EPISODE_HEARTBEAT
-                                           : evoloop_msgs::msg::EPISODE_START));
+    commands.Write(Command(
+        o, acknowledged ? evoloop_msgs::msg::EPISODE_HEARTBEAT : evoloop_msgs::msg::EPISODE_START));
     if (!s) continue;
     switch (s->state()) {
       case EpisodeState::EPISODE_DONE:
@@ -94,12 +101,13 @@ int Run(const dds::ParticipantOptions& dds_options, const EpisodeOptions& o, Shu
       case EpisodeState::EPISODE_REFUSED:
       case EpisodeState::EPISODE_ABORTED:
         spdlog::error("episode '{}' {}: {}", o.episode_id,
-                      s->state() == EpisodeState::EPISODE_REFUSED ? "refused" : "aborted", s->reason());
+                      s->state() == EpisodeState::EPISODE_REFUSED ? "refused" : "aborted",
+                      s->reason());
         return 1;
       default:
         if (int decile = static_cast<int>(s->progress() * 10); decile != last_decile) {
-          spdlog::info("episode '{}': {:.0f} %, {:.1f} deg, {:.1f} s", o.episode_id, s->progress() * 100,
-                       s->yaw_travelled() * 180.0 / M_PI, s->elapsed());
+          spdlog::info("episode '{}': {:.0f} %, {:.1f} deg, {:.1f} s", o.episode_id,
+                       s->progress() * 100, s->yaw_travelled() * 180.0 / M_PI, s->elapsed());
           last_decile = decile;
         }
     }
@@ -114,7 +122,8 @@ int Run(const dds::ParticipantOptions& dds_options, const EpisodeOptions& o, Shu
 
 int main(int argc, char** argv) {
   evoloop::ShutdownSignal shutdown;  // first, before any thread exists
-  CLI::App app{"Runs one episode (turn in place) on a robot and waits for its end", "evoloop-episode"};
+  CLI::App app{"Runs one episode (turn in place) on a robot and waits for its end",
+               "evoloop-episode"};
   evoloop::dds::DdsFlags dds_flags;
   std::string log_level = "info";
   evoloop::EpisodeOptions o;
@@ -122,13 +131,20 @@ int main(int argc, char** argv) {
   evoloop::AddLoggingFlags(app, log_level);
   app.add_option("--robot-id", o.robot_id, "the robot that runs it");
   app.add_option("--id", o.episode_id, "episode id (default: episode-<time>)");
-  app.add_option("--turns", o.turns, "full turns in place; negative: clockwise")->check(CLI::Range(-20.0, 20.0));
+  app.add_option("--turns", o.turns, "full turns in place; negative: clockwise")
+      ->check(CLI::Range(-20.0, 20.0));
   app.add_option("--speed", o.angular_speed, "rad/s")->check(CLI::Range(0.001, 10.0));
   app.add_option("--settle", o.settle_time, "s standing still first")->check(CLI::Range(0.0, 60.0));
-  app.add_option("--timeout", o.timeout, "s of wall time before giving up")->check(CLI::Range(0.1, 1e6));
+  app.add_flag("--reset", o.reset_simulation,
+               "simulated base: start from the start pose with fresh odometry");
+  app.add_option("--noise-seed", o.noise_seed, "simulated base: odometry noise of this episode");
+  app.add_option("--timeout", o.timeout, "s of wall time before giving up")
+      ->check(CLI::Range(0.1, 1e6));
   return evoloop::RunMain(app, argc, argv, [&] {
     evoloop::SetUpLogging("episode", log_level);
-    if (o.episode_id.empty()) o.episode_id = "episode-" + std::to_string(evoloop::WallNowNs() / 1000000);
-    return evoloop::Run(evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-episode"), o, shutdown);
+    if (o.episode_id.empty())
+      o.episode_id = "episode-" + std::to_string(evoloop::WallNowNs() / 1000000);
+    return evoloop::Run(evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-episode"), o,
+                        shutdown);
   });
 }

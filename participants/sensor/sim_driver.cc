@@ -24,7 +24,10 @@ namespace {
 
 constexpr double kDefaultRateHz = 30.0;  // a Kinect's
 constexpr auto kClockRepeat = std::chrono::milliseconds(200);
+// Mid-run, a base silent this long has gone; before the first answer the sensor waits for the
+// base as long as it takes (the robot's processes start in any order).
 constexpr auto kBaseTimeout = std::chrono::seconds(10);
+constexpr auto kBaseWaitReport = std::chrono::seconds(10);
 
 struct TruePose {
   int64_t stamp_ns = 0;
@@ -111,6 +114,7 @@ int RunSimulator(dds::Participant& participant, const sim::World& world,
   if (timing.mode == TimeMode::kLockstep) {
     gate = LockstepGate::WhenConsumerArrives(participant, timing.ack_topic, shutdown);
     if (!gate) return 0;  // shut down while waiting
+    camera.WaitForConsumerStreams(std::chrono::seconds(2));
   }
   spdlog::info("simulated time: {} Hz frames, {}", rate_hz,
                gate ? "lockstep" : "scaled x" + std::to_string(timing.scale));
@@ -131,10 +135,16 @@ int RunSimulator(dds::Participant& participant, const sim::World& world,
     rosgraph_msgs::msg::Clock tick;
     tick.clock(ToRosTime(t));
     std::optional<TruePose> pose;
-    const auto give_up = std::chrono::steady_clock::now() + kBaseTimeout;
-    while (!pose && !shutdown.Requested() && std::chrono::steady_clock::now() < give_up) {
+    const bool first = k == 0;
+    auto give_up = std::chrono::steady_clock::now() + (first ? kBaseWaitReport : kBaseTimeout);
+    while (!pose && !shutdown.Requested()) {
       clock.Write(tick);
       pose = truth.WaitFor(t, kClockRepeat);
+      if (!pose && std::chrono::steady_clock::now() > give_up) {
+        if (!first) break;
+        spdlog::info("still waiting for a base to answer {}", EVOLOOP_TOPIC_CLOCK);
+        give_up += kBaseWaitReport;
+      }
     }
     if (!pose) {
       if (shutdown.Requested()) break;
@@ -142,8 +152,11 @@ int RunSimulator(dds::Participant& participant, const sim::World& world,
                     t * 1e-9);
       return 1;
     }
-    const camera::RgbdFrame frame =
-        renderer.Render(InRoom(world, pose->pose), pose->angular_speed, k);
+    // Noise from the pose: an evaluation started again from the same pose sees the same frames.
+    const sim::RobotPose in_room = InRoom(world, pose->pose);
+    camera::RgbdFrame frame = renderer.Render(in_room, pose->angular_speed,
+                                              sim::PoseNoiseIndex(in_room, pose->angular_speed));
+    frame.name = "sim/" + std::to_string(k);
     camera.Publish(frame, t);
     if (gate && !gate->WaitForAck(t, ack_timeout, shutdown, [&] { camera.Publish(frame, t); })) {
       if (shutdown.Requested()) break;

@@ -12,6 +12,7 @@
 #include "participants/common/options.h"
 #include "participants/common/participant.h"
 #include "participants/common/shutdown.h"
+#include "participants/slam/evaluation_runner.h"
 #include "participants/slam/offline.h"
 #include "participants/slam/slam_node.h"
 #include "slam/parameters.h"
@@ -58,6 +59,12 @@ int main(int argc, char** argv) {
   app.add_option("--robot-id", node_options.robot_id, "this robot's id (evaluation requests)");
   app.add_option("--map-dir", node_options.map_dir,
                  "where to write the map at shutdown (PCD, PLY)");
+  evoloop::EvaluationRunnerOptions evaluation;
+  app.add_flag("--lockstep", evaluation.lockstep,
+               "the camera runs in lockstep: hold simulated time between evaluations and follow "
+               "the episode tick by tick (deterministic evaluations)");
+  app.add_option("--backend", evaluation.backend,
+                 "what this robot runs on, announced to the coordinator (sim, tum:DIR, kobuki)");
   std::string write_params;
   app.add_option("--write-params", write_params,
                  "write the effective parameters as an RTAB-Map ini file and exit");
@@ -94,6 +101,9 @@ int main(int argc, char** argv) {
     const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-slam");
     evoloop::dds::Participant participant(dds_options);
     evoloop::SlamNode node(participant, parameters, node_options);
+    evaluation.robot_id = node_options.robot_id;
+    evoloop::EvaluationRunner runner(participant, node, parameters, evaluation);
+    node.SetFrameHooks(&runner);
     node.Spin(shutdown);
     return 0;
   });

@@ -78,7 +78,7 @@ SlamNode::SlamNode(dds::Participant& participant, const slam::Parameters& parame
     : options_(options),
       parameters_(parameters),
       detector_(parameters),
-      info_writer_(participant, EVOLOOP_TOPIC_SLAM_INFO, dds::QosPreset::kSensorStream),
+      info_writer_(participant, EVOLOOP_TOPIC_SLAM_INFO, dds::QosPreset::kFrameRecord),
       rgb_reader_(participant, EVOLOOP_TOPIC_RGB_IMAGE, dds::QosPreset::kSensorStream,
                   {[this](const Image& m, const dds::WriterId&) {
                      std::lock_guard<std::mutex> lock(mutex_);
@@ -136,6 +136,21 @@ slam::Status SlamNode::ApplyParameters(const slam::KeyValues& values) {
   return status;
 }
 
+void SlamNode::StartFresh(const slam::Parameters& parameters, const std::string& evaluation_id) {
+  std::lock_guard<std::mutex> lock(detector_mutex_);
+  parameters_ = parameters;
+  detector_.SetParameters(parameters_);
+  detector_.Reset();
+  evaluation_id_ = evaluation_id;
+  frame_index_ = 0;
+  frames_dropped_ = 0;
+}
+
+void SlamNode::SetEvaluationId(const std::string& evaluation_id) {
+  std::lock_guard<std::mutex> lock(detector_mutex_);
+  evaluation_id_ = evaluation_id;
+}
+
 void SlamNode::ResetMemory() {
   std::lock_guard<std::mutex> lock(detector_mutex_);
   detector_.Reset();
@@ -185,9 +200,19 @@ void SlamNode::ProcessReady(ShutdownSignal& shutdown) {
     depth_.erase(depth_.begin(), depth_.upper_bound(frame.stamp_ns));
     info_.erase(info_.begin(), info_.upper_bound(frame.stamp_ns));
     lock.unlock();
-    ProcessFrame(frame, depth_image, camera_info);
+    ProcessFrame(frame, depth_image, camera_info, shutdown);
     lock.lock();
   }
+}
+
+Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position) {
+  // base_link -> optical frame: z forward = base x, x right = -base y, y down = -base z.
+  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
+  mount.translation() = position;
+  Eigen::Matrix3d axes;
+  axes << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  mount.linear() = axes;
+  return mount;
 }
 
 std::optional<Eigen::Isometry3d> SlamNode::CameraPoseAt(int64_t stamp_ns) {
@@ -197,25 +222,33 @@ std::optional<Eigen::Isometry3d> SlamNode::CameraPoseAt(int64_t stamp_ns) {
   --it;
   if (stamp_ns - it->first > 100'000'000)
     return std::nullopt;  // older than 0.1 s: not this frame's
-  // base_link -> optical frame: z forward = base x, x right = -base y, y down = -base z.
-  Eigen::Isometry3d mount = Eigen::Isometry3d::Identity();
-  mount.translation() = options_.camera_position;
-  Eigen::Matrix3d axes;
-  axes << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  mount.linear() = axes;
-  return it->second * mount;
+  return it->second * CameraMount(options_.camera_position);
+}
+
+bool SlamNode::AnsweredBeforeLocked(int64_t stamp_ns) {
+  if (!last_answer_ || stamp_ns > ToNanoseconds(last_answer_->header().stamp())) return false;
+  // A repeated frame (lockstep resends when an answer was lost): answer again, never twice.
+  if (stamp_ns == ToNanoseconds(last_answer_->header().stamp())) info_writer_.Write(*last_answer_);
+  return true;
 }
 
 void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& depth,
-                            const std::optional<CameraInfo>& info) {
+                            const std::optional<CameraInfo>& info, ShutdownSignal& shutdown) {
   const Image& rgb = pending.rgb;
   std::string bad = CheckRgb(rgb);
   if (bad.empty() && depth) bad = CheckDepth(*depth, rgb);
+  {
+    std::lock_guard<std::mutex> lock(detector_mutex_);
+    if (AnsweredBeforeLocked(pending.stamp_ns)) return;
+  }
+  // Outside the detector lock: an evaluation starting here resets the detector.
+  const bool process = hooks_ == nullptr || hooks_->BeforeFrame(pending.stamp_ns, shutdown);
   std::lock_guard<std::mutex> lock(detector_mutex_);
-  if (last_answer_ && pending.stamp_ns <= ToNanoseconds(last_answer_->header().stamp())) {
-    // A repeated frame (lockstep resends when an answer was lost): answer again, never twice.
-    if (pending.stamp_ns == ToNanoseconds(last_answer_->header().stamp()))
-      info_writer_.Write(*last_answer_);
+  if (!process) {
+    slam::FrameResult skipped;
+    skipped.rejection = slam::Rejection::kNotProcessed;
+    skipped.detail = "outside the evaluation's episode";
+    PublishInfo(pending.stamp_ns, skipped, "");
     return;
   }
   ++frame_index_;
@@ -258,6 +291,7 @@ void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& d
                  result.loop_closure_id, result.hypothesis_value, result.inliers);
   }
   PublishInfo(pending.stamp_ns, result, "");
+  if (hooks_ != nullptr) hooks_->AfterFrame(pending.stamp_ns, result);
 }
 
 void SlamNode::PublishInfo(int64_t stamp_ns, const slam::FrameResult& r,
@@ -266,6 +300,7 @@ void SlamNode::PublishInfo(int64_t stamp_ns, const slam::FrameResult& r,
   info.header().stamp(ToRosTime(stamp_ns));
   info.header().frame_id("map");
   info.robot_id(options_.robot_id);
+  info.evaluation_id(evaluation_id_);
   info.frame_index(frame_index_);
   info.ref_id(r.ref_id);
   info.loop_closure_id(r.loop_closure_id);

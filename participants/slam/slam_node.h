@@ -32,6 +32,22 @@ struct SlamNodeOptions {
   double depth_wait_s = 0.2;  // how long an rgb frame waits for its depth image
 };
 
+// What an evaluation needs from the frame loop. Called on the frame thread, in frame order,
+// once per new frame (never for a repeat the camera resends).
+class FrameHooks {
+ public:
+  virtual ~FrameHooks() = default;
+  // Whether to process the frame (true) or answer it as not processed (false). May block
+  // until it is decided: in lockstep that is what holds simulated time.
+  virtual bool BeforeFrame(int64_t stamp_ns, ShutdownSignal& shutdown) = 0;
+  // The result of a processed frame.
+  virtual void AfterFrame(int64_t stamp_ns, const slam::FrameResult& result) = 0;
+};
+
+// The base_link -> camera optical frame transform of a camera mounted at position (x forward,
+// z up), looking along base x.
+Eigen::Isometry3d CameraMount(const Eigen::Vector3d& position);
+
 // evoloop-slam's DDS side: pairs rgb, depth and camera info by stamp, takes the odometry pose
 // at the frame's stamp, runs the detector on a worker thread and publishes one rt/slam/info per
 // frame (bad frames too, marked so). Malformed frames are dropped and counted, never fatal.
@@ -48,6 +64,13 @@ class SlamNode {
   // previous set staying in force) and a memory reset.
   slam::Status ApplyParameters(const slam::KeyValues& values);
   void ResetMemory();
+  // An evaluation's parameters (validated by the caller) with an empty memory, and the id
+  // that its rt/slam/info samples carry ("" outside an evaluation).
+  void StartFresh(const slam::Parameters& parameters, const std::string& evaluation_id);
+  void SetEvaluationId(const std::string& evaluation_id);
+  // Not owned; set before Spin.
+  void SetFrameHooks(FrameHooks* hooks) { hooks_ = hooks; }
+  const SlamNodeOptions& options() const { return options_; }
 
  private:
   struct PendingFrame {
@@ -57,7 +80,10 @@ class SlamNode {
   };
   void ProcessReady(ShutdownSignal& shutdown);
   void ProcessFrame(PendingFrame& pending, const std::optional<sensor_msgs::msg::Image>& depth,
-                    const std::optional<sensor_msgs::msg::CameraInfo>& info);
+                    const std::optional<sensor_msgs::msg::CameraInfo>& info,
+                    ShutdownSignal& shutdown);
+  // Answers a repeated frame again; true when the frame was a repeat.
+  bool AnsweredBeforeLocked(int64_t stamp_ns);
   void PublishInfo(int64_t stamp_ns, const slam::FrameResult& result,
                    const std::string& bad_reason);
   std::optional<Eigen::Isometry3d> CameraPoseAt(int64_t stamp_ns);
@@ -79,6 +105,8 @@ class SlamNode {
   std::unique_ptr<MapOutput> map_;  // with --map-dir
   // The last answer, repeated when the camera repeats a frame whose answer it did not get.
   std::optional<evoloop_msgs::msg::SlamInfo> last_answer_;
+  std::string evaluation_id_;
+  FrameHooks* hooks_ = nullptr;
 
   dds::Writer<evoloop_msgs::msg::SlamInfoPubSubType> info_writer_;
   dds::Reader<sensor_msgs::msg::ImagePubSubType> rgb_reader_;

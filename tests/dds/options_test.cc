@@ -87,5 +87,23 @@ TEST_F(OptionsTest, UdpTransportFlag) {
   EXPECT_EQ(ResolveParticipantOptions(flags, "p").transport, Transport::kUdpOnly);
 }
 
+TEST_F(OptionsTest, NamespacePutsRobotTopicsUnderItAndLeavesFleetTopics) {
+  EXPECT_EQ(NamespacedTopic("", "rt/camera/rgb/image_raw"), "rt/camera/rgb/image_raw");
+  EXPECT_EQ(NamespacedTopic("r1", "rt/camera/rgb/image_raw"), "rt/r1/camera/rgb/image_raw");
+  EXPECT_EQ(NamespacedTopic("lab/r2", "rt/slam/info"), "rt/lab/r2/slam/info");
+  EXPECT_EQ(NamespacedTopic("r1", "rt/evoloop/episode/status"), "rt/r1/evoloop/episode/status");
+  for (const char* fleet : {"rt/evoloop/evaluation/request", "rt/evoloop/evaluation/result",
+                            "rt/evoloop/robot/status", "rt/evoloop/ga/progress"}) {
+    EXPECT_EQ(NamespacedTopic("r1", fleet), fleet);
+  }
+  DdsFlags flags;
+  flags.topic_namespace = "r1";
+  EXPECT_EQ(ResolveParticipantOptions(flags, "p").topic_namespace, "r1");
+  for (const char* bad : {"1r", "/r1", "r1/", "r 1", "r-1"}) {
+    flags.topic_namespace = bad;
+    EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace evoloop::dds

@@ -35,6 +35,7 @@
 namespace evoloop {
 namespace {
 
+using evoloop::testing::kDiscoveryTimeout;
 using evoloop::testing::Process;
 using std::chrono::milliseconds;
 using ImageType = sensor_msgs::msg::ImagePubSubType;
@@ -198,7 +199,7 @@ ClosedLoopRun RunOneTurn() {
     c.plan().angular_speed(M_PI / 10);
     commands.Write(c);
   };
-  EXPECT_TRUE(commands.WaitForReaders(1, milliseconds(10000)));
+  EXPECT_TRUE(commands.WaitForReaders(1, kDiscoveryTimeout));
   // The episode starts before simulated time goes on (frames are answered only once the base
   // reports it): that makes its start, and so every frame, the same in every run.
   Consumer consumer(p, /*manual_ack=*/true);
@@ -264,7 +265,8 @@ TEST(SensorProcessTest, OneTurnClosedLoopSeesTheStartAgainAndIsDeterministic) {
   // What went over DDS is what the renderer makes for the true pose (whose depth the sim tests
   // check against the room's geometry): the first frame, at the start pose at rest, byte for byte.
   const sim::World world = sim::World::Build(sim::WorldPreset("lab"), 3);
-  const camera::RgbdFrame local = sim::Renderer(world).Render(world.start(), 0.0, 0);
+  const camera::RgbdFrame local =
+      sim::Renderer(world).Render(world.start(), 0.0, sim::PoseNoiseIndex(world.start(), 0.0));
   ASSERT_EQ(first.depth->data().size(), local.depth.size() * 2);
   EXPECT_EQ(std::memcmp(first.depth->data().data(), local.depth.data(), first.depth->data().size()),
             0);
