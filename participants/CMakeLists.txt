@@ -50,6 +50,12 @@ if(FREENECT_INCLUDE_DIR AND FREENECT_SYNC_LIBRARY AND FREENECT_LIBRARY)
   message(STATUS "evoloop-sensor: Kinect support through libfreenect")
 endif()
 
-add_executable(evoloop-slam slam/main.cc slam/slam_node.cc slam/offline.cc slam/map_output.cc)
+add_executable(evoloop-slam slam/main.cc slam/slam_node.cc slam/evaluation_runner.cc slam/offline.cc
+               slam/map_output.cc)
 target_link_libraries(evoloop-slam PRIVATE evoloop_dds evoloop_slam evoloop_camera CLI11::CLI11
+                      nlohmann_json::nlohmann_json evoloop_warnings)
+
+add_executable(evoloop-ga ga/main.cc ga/dispatcher.cc ga/evolve.cc ga/validate.cc
+               ga/run_support.cc)
+target_link_libraries(evoloop-ga PRIVATE evoloop_dds evoloop_ga evoloop_ga_report CLI11::CLI11
                       nlohmann_json::nlohmann_json evoloop_warnings)

@@ -1,0 +1,87 @@
+// evoloop-ga: the workstation's GA coordinator. `evolve` runs the paper's online GA against every
+// robot on the DDS domain; `validate` compares evolved and default parameters (Table 3).
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include "ga/config.h"
+#include "participants/common/cli.h"
+#include "participants/common/options.h"
+#include "participants/common/participant.h"
+#include "participants/common/shutdown.h"
+#include "participants/ga/commands.h"
+
+int main(int argc, char** argv) {
+  evoloop::ShutdownSignal shutdown;  // first, before any thread exists
+  CLI::App app{"GA coordinator: evolves RTAB-Map's loop-closure parameters on robots over DDS",
+               "evoloop-ga"};
+  app.require_subcommand(1);
+  evoloop::dds::DdsFlags dds_flags;
+  std::string log_level = "info";
+  evoloop::dds::AddDdsFlags(app, dds_flags);
+  evoloop::AddLoggingFlags(app, log_level);
+
+  evoloop::EvolveOptions evolve;
+  std::string config_file, fitness, resume_dir;
+  int64_t seed = -1;
+  int population = 0, generations = 0;
+  bool extended = false;
+  auto* evolve_cmd = app.add_subcommand("evolve", "run the GA (docs/ga.md)");
+  evolve_cmd->add_option("--out", evolve.out_dir, "output folder of a new run");
+  evolve_cmd->add_option("--resume", resume_dir, "continue the run in this folder");
+  evolve_cmd->add_option("--config", config_file, "GA config (YAML, see ga/config/paper.yaml)");
+  evolve_cmd->add_option("--seed", seed, "overrides ga.seed")->check(CLI::NonNegativeNumber);
+  evolve_cmd->add_option("--fitness", fitness, "loop_closures or precision_aware");
+  evolve_cmd->add_option("--population", population, "overrides ga.population");
+  evolve_cmd->add_option("--generations", generations, "overrides ga.generations");
+  evolve_cmd->add_flag("--extended", extended, "evolve the extended chromosome too");
+  evolve_cmd->add_option("--wait-for-robots", evolve.episode.wait_for_robots_s,
+                         "s to wait for the first robot");
+
+  evoloop::ValidateOptions validate;
+  auto* validate_cmd = app.add_subcommand("validate", "evolved against default, N runs each");
+  validate_cmd->add_option("--params", validate.params_file, "best.json or an RTAB-Map ini")
+      ->required();
+  validate_cmd->add_option("--runs", validate.runs, "episodes per side")
+      ->check(CLI::Range(1, 1000));
+  validate_cmd->add_option("--out", validate.out_dir, "where validation.json goes")->required();
+  validate_cmd->add_option("--seed", validate.seed, "simulator noise of the episodes");
+  validate_cmd->add_option("--timeout", validate.timeout_s, "s of wall time per episode");
+  validate_cmd->add_option("--wait-for-robots", validate.episode.wait_for_robots_s,
+                           "s to wait for the first robot");
+  for (auto* cmd : {evolve_cmd, validate_cmd}) {
+    auto& episode = cmd == evolve_cmd ? evolve.episode : validate.episode;
+    cmd->add_option("--turns", episode.turns, "turns in place per episode")
+        ->check(CLI::Range(0.1, 20.0));
+    cmd->add_option("--speed", episode.angular_speed_deg, "deg/s")->check(CLI::Range(1.0, 180.0));
+  }
+
+  return evoloop::RunMain(app, argc, argv, [&] {
+    evoloop::SetUpLogging("ga", log_level);
+    const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-ga");
+    if (*validate_cmd) {
+      evoloop::dds::Participant participant(dds_options);
+      return evoloop::RunValidate(participant, validate, shutdown);
+    }
+    if (resume_dir.empty() == evolve.out_dir.empty())
+      throw CLI::ValidationError("evolve", "give exactly one of --out DIR and --resume DIR");
+    evolve.resume = !resume_dir.empty();
+    if (evolve.resume) {
+      evolve.out_dir = resume_dir;
+      if (!config_file.empty() || seed >= 0 || !fitness.empty() || population || generations ||
+          extended) {
+        spdlog::warn("--resume continues with the run's own config; other GA flags are ignored");
+      }
+    } else {
+      evolve.config =
+          config_file.empty() ? evoloop::ga::DefaultConfig() : evoloop::ga::LoadConfig(config_file);
+      if (seed >= 0) evolve.config.ga.seed = static_cast<uint64_t>(seed);
+      if (!fitness.empty()) evolve.config.fitness.kind = evoloop::ga::ParseFitness(fitness);
+      if (population) evolve.config.ga.population = population;
+      if (generations) evolve.config.ga.generations = generations;
+      if (extended) evolve.config.extended = true;
+      evoloop::ga::Validate(evolve.config);
+    }
+    evoloop::dds::Participant participant(dds_options);
+    return evoloop::RunEvolve(participant, evolve, shutdown);
+  });
+}

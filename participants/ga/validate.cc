@@ -1,0 +1,86 @@
+// `evoloop-ga validate`: the paper's testing phase. The evolved parameters and RTAB-Map's
+// default run N episodes each, run k of both under the same simulator noise (a paired
+// comparison), on whatever environment the robot side runs.
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <map>
+
+#include "ga/atomic_file.h"
+#include "ga/genome.h"
+#include "ga/run_files.h"
+#include "ga/validation.h"
+#include "participants/ga/commands.h"
+#include "participants/ga/dispatcher.h"
+#include "participants/ga/run_support.h"
+
+namespace evoloop {
+
+int RunValidate(dds::Participant& participant, const ValidateOptions& options,
+                ShutdownSignal& shutdown) {
+  namespace fs = std::filesystem;
+  if (options.runs < 1) throw std::invalid_argument("--runs must be at least 1");
+  const ga::BestResult evolved = ga::LoadParameterFile(options.params_file);
+  fs::create_directories(options.out_dir);
+
+  DispatcherOptions d;
+  d.run_id = "validate-" + MakeRunId(options.seed);
+  d.turns = options.episode.turns;
+  d.angular_speed = options.episode.angular_speed_deg * M_PI / 180.0;
+  d.timeout_s = options.timeout_s;
+  d.max_attempts = options.max_attempts;
+  Dispatcher dispatcher(participant, d);
+  if (!WaitForRobots(dispatcher, options.episode.wait_for_robots_s, shutdown)) return 1;
+
+  ga::ValidationSide evolved_side{
+      "evolved (" + fs::path(options.params_file).filename().string() + ")",
+      evolved.prediction_lc,
+      evolved.parameters,
+      {}};
+  ga::ValidationSide default_side{"RTAB-Map default", ga::DefaultPredictionLc(), {}, {}};
+  for (int k = 0; k < options.runs; ++k) {
+    const uint64_t noise = NoiseSeed(options.seed, "validate", k, 0);
+    dispatcher.Submit(
+        Job{"evolved-" + std::to_string(k), evolved.prediction_lc, evolved.parameters, noise});
+    dispatcher.Submit(Job{"default-" + std::to_string(k), ga::DefaultPredictionLc(), {}, noise});
+  }
+  std::map<std::string, ga::ValidationRun> runs;
+  const size_t total = 2 * static_cast<size_t>(options.runs);
+  while (runs.size() < total && !shutdown.Requested()) {
+    for (const JobOutcome& o : dispatcher.Poll(std::chrono::milliseconds(100))) {
+      if (!o.ok) {
+        spdlog::error("validation episode {} {}", o.job.evaluation_id, o.failure);
+        return 1;
+      }
+      const auto& r = o.result;
+      ga::ValidationRun run;
+      run.run = std::stoi(o.job.evaluation_id.substr(o.job.evaluation_id.find('-') + 1));
+      run.loop_closures = r.loop_closures();
+      run.has_ground_truth = r.has_ground_truth();
+      run.true_positives = r.true_positives();
+      run.false_positives = r.false_positives();
+      run.robot_id = r.robot_id();
+      run.wall_duration_s = r.wall_duration();
+      runs[o.job.evaluation_id] = run;
+      std::printf("[validate %zu/%zu] %s on %s: %u loop closures", runs.size(), total,
+                  o.job.evaluation_id.c_str(), r.robot_id().c_str(), r.loop_closures());
+      if (r.has_ground_truth())
+        std::printf(" (%u correct, %u wrong)", r.true_positives(), r.false_positives());
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+  }
+  if (shutdown.Requested()) return 130;
+  for (int k = 0; k < options.runs; ++k) {
+    evolved_side.runs.push_back(runs.at("evolved-" + std::to_string(k)));
+    default_side.runs.push_back(runs.at("default-" + std::to_string(k)));
+  }
+  const ga::ValidationSummary summary = ga::Summarize(evolved_side, default_side);
+  const fs::path out = fs::path(options.out_dir) / "validation.json";
+  ga::WriteFileAtomically(out.string(), ga::ValidationJson(evolved_side, default_side, summary));
+  std::printf("\n%s\nvalidation.json in %s\n",
+              ga::Table3(evolved_side, default_side, summary).c_str(), options.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace evoloop
