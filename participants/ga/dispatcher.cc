@@ -180,7 +180,7 @@ std::vector<JobOutcome> Dispatcher::Poll(std::chrono::milliseconds timeout) {
     if (it == jobs_.end() || it->second.robot.empty()) continue;
     Assignment& a = it->second;
     if (Seconds(now - a.sent) > options_.timeout_s) {
-      FailAttemptLocked(a, "no result within " + std::to_string(options_.timeout_s) + " s");
+      FailAttemptLocked(a, fmt::format("no result within {:g} s", options_.timeout_s));
       continue;
     }
     if (a.robot == "?") {

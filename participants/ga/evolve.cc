@@ -94,6 +94,9 @@ void Evolution::Start() {
   engine_.emplace(run_.config.ga, layout_.bits());
   ga::WriteFileAtomically((dir_ / "config.yaml").string(), ga::ToYaml(run_.config));
   log_ = std::make_unique<ga::EvaluationLog>((dir_ / "evaluations.jsonl").string());
+  // Resumable from the first moment: a run that fails on its first evaluation continues too.
+  ga::WriteFileAtomically((dir_ / "checkpoint.json").string(),
+                          Checkpoint(run_, *engine_, 0.0, 0).dump(1));
 }
 
 void Evolution::Resume() {

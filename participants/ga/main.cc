@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"GA coordinator: evolves RTAB-Map's loop-closure parameters on robots over DDS",
                "evoloop-ga"};
   app.require_subcommand(1);
+  app.fallthrough();  // --domain, --log-level ... also after the subcommand
   evoloop::dds::DdsFlags dds_flags;
   std::string log_level = "info";
   evoloop::dds::AddDdsFlags(app, dds_flags);
@@ -23,11 +24,12 @@ int main(int argc, char** argv) {
   evoloop::EvolveOptions evolve;
   std::string config_file, fitness, resume_dir;
   int64_t seed = -1;
-  int population = 0, generations = 0;
+  int population = -1, generations = -1;  // -1: as in the config
   bool extended = false;
   auto* evolve_cmd = app.add_subcommand("evolve", "run the GA (docs/ga.md)");
-  evolve_cmd->add_option("--out", evolve.out_dir, "output folder of a new run");
-  evolve_cmd->add_option("--resume", resume_dir, "continue the run in this folder");
+  auto* out_option = evolve_cmd->add_option("--out", evolve.out_dir, "output folder of a new run");
+  evolve_cmd->add_option("--resume", resume_dir, "continue the run in this folder")
+      ->excludes(out_option);
   evolve_cmd->add_option("--config", config_file, "GA config (YAML, see ga/config/paper.yaml)");
   evolve_cmd->add_option("--seed", seed, "overrides ga.seed")->check(CLI::NonNegativeNumber);
   evolve_cmd->add_option("--fitness", fitness, "loop_closures or precision_aware");
@@ -62,13 +64,13 @@ int main(int argc, char** argv) {
       evoloop::dds::Participant participant(dds_options);
       return evoloop::RunValidate(participant, validate, shutdown);
     }
-    if (resume_dir.empty() == evolve.out_dir.empty())
-      throw CLI::ValidationError("evolve", "give exactly one of --out DIR and --resume DIR");
+    if (resume_dir.empty() && evolve.out_dir.empty())
+      throw std::runtime_error("evolve needs --out DIR (a new run) or --resume DIR");
     evolve.resume = !resume_dir.empty();
     if (evolve.resume) {
       evolve.out_dir = resume_dir;
-      if (!config_file.empty() || seed >= 0 || !fitness.empty() || population || generations ||
-          extended) {
+      if (!config_file.empty() || seed >= 0 || !fitness.empty() || population >= 0 ||
+          generations >= 0 || extended) {
         spdlog::warn("--resume continues with the run's own config; other GA flags are ignored");
       }
     } else {
@@ -76,8 +78,8 @@ int main(int argc, char** argv) {
           config_file.empty() ? evoloop::ga::DefaultConfig() : evoloop::ga::LoadConfig(config_file);
       if (seed >= 0) evolve.config.ga.seed = static_cast<uint64_t>(seed);
       if (!fitness.empty()) evolve.config.fitness.kind = evoloop::ga::ParseFitness(fitness);
-      if (population) evolve.config.ga.population = population;
-      if (generations) evolve.config.ga.generations = generations;
+      if (population >= 0) evolve.config.ga.population = population;
+      if (generations >= 0) evolve.config.ga.generations = generations;
       if (extended) evolve.config.extended = true;
       evoloop::ga::Validate(evolve.config);
     }

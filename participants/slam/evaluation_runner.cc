@@ -176,7 +176,7 @@ bool EvaluationRunner::BeforeFrame(int64_t stamp_ns, ShutdownSignal& shutdown) {
     if (c.request.timeout() > 0 && episode_s > c.request.timeout()) {
       SendEpisodeCommandLocked(em::EPISODE_ABORT);
       FinishLocked(em::EVALUATION_FAILED,
-                   "the episode took longer than " + std::to_string(c.request.timeout()) + " s");
+                   fmt::format("the episode took longer than {:g} s", c.request.timeout()));
       continue;
     }
     return true;
@@ -210,8 +210,8 @@ void EvaluationRunner::Periodic() {
       Current& c = *current_;
       if (phase_ == Phase::kStarting) {
         if (Seconds(now - c.requested) > options_.start_timeout_s) {
-          FinishLocked(em::EVALUATION_FAILED, "no base took the episode within " +
-                                                  std::to_string(options_.start_timeout_s) + " s");
+          FinishLocked(em::EVALUATION_FAILED, fmt::format("no base took the episode within {:g} s",
+                                                          options_.start_timeout_s));
         } else if (now >= next_resend) {
           SendEpisodeCommandLocked(em::EPISODE_START);  // the first can be lost to discovery
           next_resend = now + kStartResend;

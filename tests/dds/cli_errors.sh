@@ -55,6 +55,23 @@ expect 1 "medium" "$bin/evoloop-sensor" --preset medium
 expect 1 "bogus_knob" "$bin/evoloop-sensor" --world "$tmp/world.yaml"
 expect 1 "scaled:R" "$bin/evoloop-sensor" --time fast
 expect 1 "scaled:R" "$bin/evoloop-sensor" --time scaled:0
+printf 'ga:\n  crossover_probability: 1.5\n' >"$tmp/pc.yaml"
+printf 'ga:\n  populaton: 3\n' >"$tmp/typo.yaml"
+mkdir -p "$tmp/corrupt"
+printf '{"format": "evoloop-ga-checkpoint", "version": 1, "run_id": ' >"$tmp/corrupt/checkpoint.json"
+mkdir -p "$tmp/taken"
+printf '{}' >"$tmp/taken/checkpoint.json"
+expect 2 "subcommand" "$bin/evoloop-ga"
+expect 1 "needs --out DIR" "$bin/evoloop-ga" evolve
+expect 2 "excludes" "$bin/evoloop-ga" evolve --out "$tmp/a" --resume "$tmp/b"
+expect 1 "ga.population must be at least 2 (got 0)" "$bin/evoloop-ga" evolve --out "$tmp/x" --population 0
+expect 1 "crossover_probability" "$bin/evoloop-ga" evolve --out "$tmp/x" --config "$tmp/pc.yaml"
+expect 1 "populaton" "$bin/evoloop-ga" evolve --out "$tmp/x" --config "$tmp/typo.yaml"
+expect 1 "bogus" "$bin/evoloop-ga" evolve --out "$tmp/x" --fitness bogus
+expect 1 "no checkpoint to resume" "$bin/evoloop-ga" evolve --resume "$tmp/none"
+expect 1 "corrupt checkpoint" "$bin/evoloop-ga" evolve --resume "$tmp/corrupt"
+expect 1 "holds a run already" "$bin/evoloop-ga" evolve --out "$tmp/taken"
+expect 1 "no-such.json" "$bin/evoloop-ga" validate --params /no-such.json --out "$tmp/v"
 
 echo "cli_errors: $failures failure(s)"
 [ "$failures" -eq 0 ]

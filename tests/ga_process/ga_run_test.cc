@@ -1,0 +1,114 @@
+// The whole system on one machine, as the demo runs it: the simulated robot in lockstep (base,
+// camera, SLAM as separate processes) and evoloop-ga. A small run writes every output file; a
+// second run with the same seed, killed mid-generation and resumed, ends with the same
+// evaluations, none repeated or lost. Run inside a private network namespace by ctest.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "ga/run_files.h"
+#include "tests/support/process.h"
+#include "tests/support/test_files.h"
+
+namespace evoloop {
+namespace {
+
+namespace fs = std::filesystem;
+using evoloop::testing::Process;
+using std::chrono::milliseconds;
+
+struct Outcome {
+  double fitness;
+  uint32_t loop_closures, true_positives, false_positives;
+  bool operator==(const Outcome& o) const {
+    return fitness == o.fitness && loop_closures == o.loop_closures &&
+           true_positives == o.true_positives && false_positives == o.false_positives;
+  }
+};
+
+std::map<std::string, Outcome> ByEvaluation(const std::vector<ga::EvaluationRecord>& records) {
+  std::map<std::string, Outcome> out;
+  for (const auto& r : records) {
+    EXPECT_TRUE(out.emplace(r.evaluation_id, Outcome{r.fitness, r.loop_closures, r.true_positives,
+                                                     r.false_positives})
+                    .second)
+        << r.evaluation_id << " logged twice";
+  }
+  return out;
+}
+
+size_t LinesIn(const fs::path& path) {
+  std::ifstream in(path);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+std::vector<std::string> GaArgs(const fs::path& out) {
+  return {"evolve", "--out", out.string(), "--population",    "3",           "--generations", "2",
+          "--seed", "5",     "--fitness",  "precision_aware", "--log-level", "warn"};
+}
+
+TEST(GaRunTest, ARunWritesEveryOutputAndAResumedRunEndsTheSame) {
+  evoloop::testing::TempDir dir("ga_run");
+  Process base("evoloop-base", {"--robot-id", "r1", "--time", "sim", "--log-level", "warn"});
+  Process sensor("evoloop-sensor", {"--backend", "sim", "--time", "lockstep", "--rate", "1",
+                                    "--preset", "lab", "--seed", "7", "--log-level", "warn"});
+  Process slam("evoloop-slam",
+               {"--robot-id", "r1", "--lockstep", "--backend", "sim", "--log-level", "warn"});
+
+  const fs::path whole = dir / "whole";
+  {
+    Process ga("evoloop-ga", GaArgs(whole));
+    ASSERT_EQ(ga.Wait(milliseconds(240000)), 0);
+  }
+  const auto records = ga::EvaluationLog::Read((whole / "evaluations.jsonl").string());
+  ASSERT_EQ(records.size(), 6u);
+  for (const auto& r : records) {
+    EXPECT_TRUE(r.has_ground_truth) << r.evaluation_id;
+    EXPECT_EQ(r.true_positives + r.false_positives, r.loop_closures) << r.evaluation_id;
+    EXPECT_GT(r.frames_processed, 50u) << "3 turns at 18 deg per frame: about 60 frames";
+    EXPECT_EQ(r.fitness, static_cast<double>(r.true_positives) - 2.0 * r.false_positives);
+  }
+  for (const char* f : {"evaluations.jsonl", "generations.csv", "checkpoint.json", "best.json",
+                        "best_rtabmap.ini", "fitness.png", "curve.png", "config.yaml"}) {
+    EXPECT_TRUE(fs::exists(whole / f)) << f;
+  }
+  EXPECT_EQ(LinesIn(whole / "generations.csv"), 3u);
+  const ga::BestResult best = ga::LoadParameterFile((whole / "best_rtabmap.ini").string());
+  EXPECT_DOUBLE_EQ(best.prediction_lc[0], 0.1);  // VP fixed, as in the paper
+
+  // The same run, killed in the middle of its first generation, then resumed.
+  const fs::path broken = dir / "broken";
+  {
+    Process ga("evoloop-ga", GaArgs(broken));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (LinesIn(broken / "evaluations.jsonl") < 2 &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(milliseconds(20));
+    }
+    ASSERT_EQ(LinesIn(broken / "evaluations.jsonl"), 2u);
+    ga.Signal(SIGKILL);
+    ga.Wait(milliseconds(5000));
+  }
+  {
+    Process ga("evoloop-ga", {"evolve", "--resume", broken.string(), "--log-level", "warn"});
+    ASSERT_EQ(ga.Wait(milliseconds(240000)), 0);
+  }
+  const auto resumed = ga::EvaluationLog::Read((broken / "evaluations.jsonl").string());
+  EXPECT_EQ(resumed.size(), 6u);
+  EXPECT_EQ(ByEvaluation(resumed), ByEvaluation(records))
+      << "same seed, deterministic simulator: the same evaluations";
+  std::ifstream a(whole / "best.json"), b(broken / "best.json");
+  const std::string best_a((std::istreambuf_iterator<char>(a)), {});
+  const std::string best_b((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(ga::BestFromJson(best_a).prediction_lc, ga::BestFromJson(best_b).prediction_lc);
+  EXPECT_EQ(ga::BestFromJson(best_a).fitness, ga::BestFromJson(best_b).fitness);
+}
+
+}  // namespace
+}  // namespace evoloop
