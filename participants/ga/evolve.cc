@@ -192,10 +192,9 @@ void Evolution::Record(const JobOutcome& outcome) {
   const double elapsed = run_.elapsed_before_s + Seconds(Clock::now() - started_);
   ga::WriteFileAtomically((dir_ / "checkpoint.json").string(),
                           Checkpoint(run_, *engine_, elapsed, records_.size()).dump(1));
-  PrintProgress(ProgressLine{engine_->generation(), run_.config.ga.generations,
+  PrintProgress(ProgressLine{individual.generation, run_.config.ga.generations,
                              engine_->evaluations_done(), engine_->evaluations_total(), record,
-                             engine_->Best() ? engine_->Best()->second : fitness, elapsed,
-                             run_.elapsed_before_s, started_});
+                             engine_->Best() ? engine_->Best()->second : fitness, elapsed});
   if (engine_->generation() != generation_before || engine_->Finished()) WriteSummaries();
   PublishProgress(false);
 }

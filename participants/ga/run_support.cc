@@ -54,7 +54,6 @@ bool WaitForRobots(Dispatcher& dispatcher, double timeout_s, ShutdownSignal& shu
 }
 
 void PrintProgress(const ProgressLine& l) {
-  const double session = Seconds(std::chrono::steady_clock::now() - l.session_start);
   const int done_this_session = std::max(1, l.done);
   const double per_eval = l.elapsed_s / done_this_session;
   const double left = per_eval * (l.total - l.done);
@@ -66,11 +65,10 @@ void PrintProgress(const ProgressLine& l) {
   std::printf(
       "[gen %d/%d] eval %d/%d %s on %s: %u loop closures%s, fitness %g | best %g | "
       "%.1f s/eval, about %.0f s left\n",
-      std::min(l.generation + 1, l.generations), l.generations, l.done, l.total,
-      l.record.evaluation_id.c_str(), l.record.robot_id.c_str(), l.record.loop_closures,
-      truth.c_str(), l.record.fitness, l.best, per_eval, left);
+      l.generation + 1, l.generations, l.done, l.total, l.record.evaluation_id.c_str(),
+      l.record.robot_id.c_str(), l.record.loop_closures, truth.c_str(), l.record.fitness, l.best,
+      per_eval, left);
   std::fflush(stdout);
-  (void)session;
 }
 
 std::vector<ga::GenerationRow> GenerationRows(const std::vector<ga::EvaluationRecord>& records,

@@ -31,12 +31,12 @@ uint64_t NoiseSeed(uint64_t seed, const std::string& phase, int a, int b);
 // within timeout_s or on shutdown.
 bool WaitForRobots(Dispatcher& dispatcher, double timeout_s, ShutdownSignal& shutdown);
 
+// One line per evaluation: its generation, the count done, the best so far, time left.
 struct ProgressLine {
   int generation, generations, done, total;
   const ga::EvaluationRecord& record;
   double best;
-  double elapsed_s, elapsed_before_s;
-  std::chrono::steady_clock::time_point session_start;
+  double elapsed_s;  // of the whole run, earlier sessions included
 };
 void PrintProgress(const ProgressLine& line);
 

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Starts the workstation side of evoloop on this host: the GA coordinator (evoloop-ga), which
+# evaluates on every robot that answers on the DDS domain (robots started with robot.sh on
+# their own hosts). Installs and builds on first use.
+#
+# usage: launch_scripts/workstation.sh [DDS options] evolve --out DIR [evoloop-ga options]
+#        launch_scripts/workstation.sh [DDS options] evolve --resume DIR
+#        launch_scripts/workstation.sh [DDS options] validate --params FILE --runs N --out DIR
+#   --domain ID         DDS domain shared with the robots (default: ROS_DOMAIN_ID, else 0)
+#   --profile FILE      Fast DDS XML profile, e.g. launch_scripts/profiles/unicast_peers.xml
+#                       where multicast does not cross the network (Wi-Fi, VPN)
+#   --transport udp     no shared memory (nothing else of evoloop runs on this host)
+# Everything after the DDS options goes to evoloop-ga (see build/bin/evoloop-ga --help).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
+dds_args=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --domain|--profile|--transport) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) break ;;
+  esac
+done
+if [ $# -eq 0 ]; then
+  echo "workstation.sh: error: say what to run: evolve or validate (see --help)" >&2
+  exit 2
+fi
+"$root/launch_scripts/setup"
+exec "$bin/evoloop-ga" "$@" "${dds_args[@]}"
