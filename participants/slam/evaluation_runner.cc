@@ -151,12 +151,12 @@ bool EvaluationRunner::BeforeFrame(int64_t stamp_ns, ShutdownSignal& shutdown) {
     }
     Current& c = *current_;
     if (phase_ == Phase::kStarting) {
+      if (!options_.lockstep) return false;  // the periodic thread starts it at once
       if (!c.start_sent) {
         node_.StartFresh(c.parameters, c.request.evaluation_id());
         SendEpisodeCommandLocked(em::EPISODE_START);
         c.start_sent = true;
       }
-      if (!options_.lockstep) return false;
       changed_.wait_for(lock, std::chrono::milliseconds(100));
       continue;
     }
@@ -206,7 +206,19 @@ void EvaluationRunner::Periodic() {
     changed_.wait_for(lock, kHeartbeatPeriod);
     if (stop_) break;
     const auto now = Clock::now();
-    if (current_ && current_->start_sent) {
+    if (current_ && phase_ == Phase::kStarting && !current_->start_sent && !options_.lockstep) {
+      // Real time: start at once. (In lockstep the frame thread starts it, at a frame.)
+      node_.StartFresh(current_->parameters, current_->request.evaluation_id());
+      SendEpisodeCommandLocked(em::EPISODE_START);
+      current_->start_sent = true;
+      next_resend = now + kStartResend;
+    }
+    if (current_ && !current_->start_sent &&
+        Seconds(now - current_->requested) > options_.start_timeout_s) {
+      FinishLocked(em::EVALUATION_FAILED,
+                   fmt::format("no camera frame within {:g} s: is the camera running?",
+                               options_.start_timeout_s));
+    } else if (current_ && current_->start_sent) {
       Current& c = *current_;
       if (phase_ == Phase::kStarting) {
         if (Seconds(now - c.requested) > options_.start_timeout_s) {

@@ -243,7 +243,7 @@ void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& d
   }
   // Outside the detector lock: an evaluation starting here resets the detector.
   const bool process = hooks_ == nullptr || hooks_->BeforeFrame(pending.stamp_ns, shutdown);
-  std::lock_guard<std::mutex> lock(detector_mutex_);
+  std::unique_lock<std::mutex> lock(detector_mutex_);
   if (!process) {
     slam::FrameResult skipped;
     skipped.rejection = slam::Rejection::kNotProcessed;
@@ -291,6 +291,9 @@ void SlamNode::ProcessFrame(PendingFrame& pending, const std::optional<Image>& d
                  result.loop_closure_id, result.hypothesis_value, result.inliers);
   }
   PublishInfo(pending.stamp_ns, result, "");
+  // The hooks take their own lock and call back into this node (StartFresh): never call them
+  // holding the detector lock, so that the two locks are only ever taken in that order.
+  lock.unlock();
   if (hooks_ != nullptr) hooks_->AfterFrame(pending.stamp_ns, result);
 }
 

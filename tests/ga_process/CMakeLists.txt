@@ -13,3 +13,12 @@ target_compile_definitions(ga_run_test PRIVATE EVOLOOP_SOURCE_DIR="${PROJECT_SOU
 target_link_libraries(ga_run_test PRIVATE evoloop_ga_report GTest::gtest_main spdlog::spdlog
                       evoloop_warnings)
 evoloop_add_dds_test(NAME ga_run COMMAND $<TARGET_FILE:ga_run_test> TIMEOUT 600)
+
+add_executable(ga_robot_evaluation_test robot_evaluation_test.cc)
+target_include_directories(ga_robot_evaluation_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(ga_robot_evaluation_test PRIVATE
+                           EVOLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ga_robot_evaluation_test PRIVATE evoloop_dds GTest::gtest_main
+                      evoloop_warnings)
+evoloop_add_dds_test(NAME ga_robot_evaluation COMMAND $<TARGET_FILE:ga_robot_evaluation_test>
+                     TIMEOUT 300)
