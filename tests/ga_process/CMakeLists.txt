@@ -11,6 +11,7 @@ add_executable(ga_run_test ga_run_test.cc)
 target_include_directories(ga_run_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(ga_run_test PRIVATE EVOLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ga_run_test PRIVATE evoloop_ga_report GTest::gtest_main spdlog::spdlog
+                      nlohmann_json::nlohmann_json
                       evoloop_warnings)
 evoloop_add_dds_test(NAME ga_run COMMAND $<TARGET_FILE:ga_run_test> TIMEOUT 600)
 

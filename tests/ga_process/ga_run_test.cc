@@ -10,6 +10,8 @@
 #include <set>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "ga/run_files.h"
 #include "tests/support/process.h"
 #include "tests/support/test_files.h"
@@ -108,6 +110,25 @@ TEST(GaRunTest, ARunWritesEveryOutputAndAResumedRunEndsTheSame) {
   const std::string best_b((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(ga::BestFromJson(best_a).prediction_lc, ga::BestFromJson(best_b).prediction_lc);
   EXPECT_EQ(ga::BestFromJson(best_a).fitness, ga::BestFromJson(best_b).fitness);
+
+  // The testing phase: evolved against default, two paired episodes each.
+  {
+    Process validate("evoloop-ga",
+                     {"validate", "--params", (whole / "best.json").string(), "--runs", "2",
+                      "--out", (dir / "validate").string(), "--log-level", "warn"});
+    ASSERT_EQ(validate.Wait(milliseconds(240000)), 0);
+  }
+  std::ifstream in(dir / "validate/validation.json");
+  ASSERT_TRUE(in) << "no validation.json";
+  const nlohmann::json v = nlohmann::json::parse(in);
+  for (const char* key :
+       {"evolved_mean", "default_mean", "improvement_pct", "evolved_runs", "default_runs"}) {
+    EXPECT_TRUE(v.contains(key)) << key;
+  }
+  ASSERT_EQ(v["evolved_runs"].size(), 2u);
+  ASSERT_EQ(v["default_runs"].size(), 2u);
+  const double mean = (v["default_runs"][0].get<double>() + v["default_runs"][1].get<double>()) / 2;
+  EXPECT_DOUBLE_EQ(v["default_mean"].get<double>(), mean);
 }
 
 }  // namespace
