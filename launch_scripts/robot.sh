@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Starts the robot side of evoloop on this host: the base controller, the camera and the SLAM,
-# all on one DDS domain. Stops them all on Ctrl-C, or when one of them ends.
+# all on one DDS domain. Stops them all on Ctrl-C, or when the base or the camera ends; a
+# crashed SLAM is started again.
 #
 # usage: launch_scripts/robot.sh --sim [--lockstep] [options]
 #        launch_scripts/robot.sh --backend tum:DIR|images:DIR|freenect [options]
@@ -69,7 +70,22 @@ else
   if [ "$lockstep" = 1 ]; then sensor_time=lockstep; fi
   "$bin/evoloop-sensor" "${dds_args[@]}" --backend "$backend" --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
 fi
-"$bin/evoloop-slam" "${dds_args[@]}" --robot-id "$robot_id" "${slam_args[@]}" & pids+=($!)
+# The SLAM runs the evaluations: when it crashes it is started again (a running evaluation is
+# then retried by the coordinator); a clean exit (0) or Ctrl-C ends the robot.
+supervise_slam() {
+  local child=""
+  trap '[ -n "$child" ] && kill "$child" 2>/dev/null; wait 2>/dev/null; exit 0' INT TERM
+  while true; do
+    "$bin/evoloop-slam" "${dds_args[@]}" --robot-id "$robot_id" "${slam_args[@]}" &
+    child=$!
+    local rc=0
+    wait "$child" || rc=$?
+    [ "$rc" -eq 0 ] && exit 0
+    echo "robot.sh: evoloop-slam ended (exit $rc): starting it again" >&2
+    sleep 1
+  done
+}
+supervise_slam & pids+=($!)
 echo "robot.sh: robot '$robot_id' up ($backend$([ "$lockstep" = 1 ] && echo ", lockstep")); Ctrl-C stops it"
 rc=0
 wait -n "${pids[@]}" || rc=$?

@@ -143,6 +143,8 @@ void EvaluationRunner::OnTruth(const nav_msgs::msg::Odometry& m) {
 
 bool EvaluationRunner::BeforeFrame(int64_t stamp_ns, ShutdownSignal& shutdown) {
   std::unique_lock<std::mutex> lock(mutex_);
+  if (phase_ == Phase::kIdle && options_.lockstep)
+    spdlog::debug("frame at {:.3f} s held until an evaluation starts", stamp_ns * 1e-9);
   while (!shutdown.Requested()) {
     if (phase_ == Phase::kIdle) {
       if (!options_.lockstep) return true;  // mapping as usual between evaluations

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# The robot and the workstation as two hosts: two network namespaces made here, joined by a veth
+# pair (10.77.0.1 robot, 10.77.0.2 workstation; addresses that exist only inside them). The
+# robot side (base, camera, SLAM in lockstep) runs on one, evoloop-ga on the other, UDP only.
+#   1. a clean link: the reference run;
+#   2. a busy Wi-Fi: 20 % packet loss each way (and 100 ms +- 20 ms latency where the kernel has
+#      netem), and the link cut for 6 s in the middle of the run;
+#   3. kill -9 of the SLAM during an episode: the base stops, the SLAM is started again and
+#      the evaluation is retried.
+# Each run must complete with the same evaluations as the reference: none lost, none twice.
+# Needs root (CI runs as root); elsewhere it skips with a message. Run by ctest inside
+# tests/isolated.sh, so the namespaces and mounts made here vanish with the test.
+set -euo pipefail
+bin=${EVOLOOP_BIN:?}
+if [ "$(id -u)" -ne 0 ]; then
+  echo "ga_two_hosts: SKIPPED: creating network namespaces needs root"
+  exit 0
+fi
+tmp=$(mktemp -d)
+robot=evoloop-robot-$$ station=evoloop-station-$$
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  # Whatever still runs inside the two hosts (nothing, normally) goes with them.
+  for ns in "$robot" "$station"; do
+    for p in $(ip netns pids "$ns" 2>/dev/null); do kill -9 "$p" 2>/dev/null || true; done
+  done
+  ip netns del "$robot" 2>/dev/null || true
+  ip netns del "$station" 2>/dev/null || true
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "ga_two_hosts: FAIL: $*" >&2; exit 1; }
+
+ip netns add "$robot"
+ip netns add "$station"
+ip link add vr type veth peer name vs
+ip link set vr netns "$robot"
+ip link set vs netns "$station"
+for side in "$robot vr 10.77.0.1" "$station vs 10.77.0.2"; do
+  set -- $side
+  ip -n "$1" link set lo up
+  ip -n "$1" addr add "$3/24" dev "$2"
+  ip -n "$1" link set "$2" up multicast on
+  ip -n "$1" route add 224.0.0.0/4 dev "$2"
+done
+# Simple commands, never functions, in the background: $! is then the process itself (ip netns
+# exec execs it), so that kill reaches it.
+on_robot=(ip netns exec "$robot")
+on_station=(ip netns exec "$station")
+start_slam() {
+  "${on_robot[@]}" "$bin/evoloop-slam" --robot-id r1 --lockstep --backend sim --transport udp \
+    --log-level warn &
+  slam_pid=$!
+  pids+=($slam_pid)
+}
+# UDP on the robot too: a peer killed with SIGKILL can leave a Fast DDS 2.9 shared-memory port
+# locked and wedge the camera's writes to it (seen once here: the restarted SLAM never got a
+# frame); over UDP a dead peer is only a peer that stops answering.
+"${on_robot[@]}" "$bin/evoloop-base" --robot-id r1 --time sim --transport udp --log-level warn &
+pids+=($!)
+"${on_robot[@]}" "$bin/evoloop-sensor" --backend sim --time lockstep --rate 1 --preset lab \
+  --seed 7 --transport udp --log-level warn & pids+=($!)
+start_slam
+
+cat >"$tmp/ga.yaml" <<'EOF'
+ga: {population: 3, generations: 2, seed: 9}
+fitness: {kind: precision_aware}
+evaluation: {timeout_s: 60, max_attempts: 5}
+EOF
+evolve() {  # evolve NAME: a GA run from the workstation, UDP only (the link, not shared memory)
+  "${on_station[@]}" "$bin/evoloop-ga" evolve --out "$tmp/$1" --config "$tmp/ga.yaml" --transport udp \
+    --wait-for-robots 60 --log-level warn
+}
+# "evaluation_id fitness loop_closures" per evaluation, sorted, to compare runs.
+outcomes() {
+  sed -E 's/.*"evaluation_id":"([^"]*)".*"fitness":([^,]*),"loop_closures":([0-9]*).*/\1 \2 \3/' \
+    "$tmp/$1/evaluations.jsonl" | sort
+}
+logged() { [ -f "$tmp/$1/evaluations.jsonl" ] && grep -c . "$tmp/$1/evaluations.jsonl" || echo 0; }
+wait_logged() {  # wait_logged NAME N: until N evaluations are logged
+  for _ in $(seq 1 600); do [ "$(logged "$1")" -ge "$2" ] && return 0; sleep 0.2; done
+  fail "$1: fewer than $2 evaluations after 120 s"
+}
+
+echo "ga_two_hosts: 1. reference run over a clean link"
+evolve clean || fail "the clean run failed"
+[ "$(logged clean)" -eq 6 ] || fail "clean run: $(logged clean) evaluations logged, want 6"
+
+echo "ga_two_hosts: 2. 20 % loss each way, the link cut for 6 s mid-run"
+if "${on_station[@]}" tc qdisc add dev vs root netem delay 100ms 20ms loss 20% 2>/dev/null &&
+   "${on_robot[@]}" tc qdisc add dev vr root netem delay 100ms 20ms loss 20% 2>/dev/null; then
+  echo "ga_two_hosts:    netem: 100 ms +- 20 ms latency and 20 % loss"
+else
+  # This kernel has no sch_netem: drop 20 % of the packets arriving over the link with nftables.
+  for side in "$robot vr" "$station vs"; do
+    set -- $side
+    ip netns exec "$1" nft add table inet wifi
+    ip netns exec "$1" nft add chain inet wifi in '{ type filter hook input priority 0; }'
+    ip netns exec "$1" nft add rule inet wifi in iifname "$2" numgen random mod 100 '<' 20 drop
+  done
+  echo "ga_two_hosts:    no netem in this kernel: 20 % loss with nftables, no added latency"
+fi
+evolve lossy & ga_pid=$!
+pids+=($ga_pid)
+wait_logged lossy 2
+ip -n "$station" link set vs down
+sleep 6
+ip -n "$station" link set vs up
+ip -n "$station" route add 224.0.0.0/4 dev vs 2>/dev/null || true
+wait "$ga_pid" || fail "the run over the lossy, cut link failed"
+[ "$(logged lossy)" -eq 6 ] || fail "lossy run: $(logged lossy) evaluations logged, want 6"
+diff <(outcomes clean) <(outcomes lossy) || fail "the lossy run's evaluations differ"
+
+echo "ga_two_hosts: 3. kill -9 of the SLAM during an episode"
+evolve killed & ga_pid=$!
+pids+=($ga_pid)
+wait_logged killed 1
+sleep 1  # inside the second episode
+kill -9 "$slam_pid"
+wait "$slam_pid" 2>/dev/null || true
+for p in $(ip netns pids "$robot"); do
+  [ "$(cat "/proc/$p/comm" 2>/dev/null)" = evoloop-slam ] && fail "the SLAM survived kill -9"
+done
+sleep 2
+start_slam  # as robot.sh's supervisor does
+wait "$ga_pid" || fail "the run with a killed SLAM failed"
+[ "$(logged killed)" -eq 6 ] || fail "killed run: $(logged killed) evaluations logged, want 6"
+diff <(outcomes clean) <(outcomes killed) || fail "the killed run's evaluations differ"
+echo "ga_two_hosts: all three runs gave the same 6 evaluations"
