@@ -59,3 +59,25 @@ add_executable(evoloop-ga ga/main.cc ga/dispatcher.cc ga/evolve.cc ga/validate.c
                ga/run_support.cc)
 target_link_libraries(evoloop-ga PRIVATE evoloop_dds evoloop_ga evoloop_ga_report CLI11::CLI11
                       nlohmann_json::nlohmann_json evoloop_warnings)
+
+# The bag tool: record / play / info of ROS 2 bags (rosbag2 sqlite3 storage, library in bag/).
+# Its raw type and endpoints are a library of their own, for the tests' byte-exact consumers.
+add_library(evoloop_bag_dds STATIC bag/raw_type.cc bag/raw_endpoints.cc)
+target_include_directories(evoloop_bag_dds PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evoloop_bag_dds PUBLIC evoloop_dds evoloop_bag PRIVATE evoloop_warnings)
+
+add_executable(evoloop-bag bag/main.cc bag/discovery.cc bag/lockstep_acks.cc bag/player.cc
+               bag/recorder.cc)
+target_link_libraries(evoloop-bag PRIVATE evoloop_bag_dds evoloop_bag evoloop_dds CLI11::CLI11
+                      evoloop_warnings)
+
+# The monitor: live SLAM info, GA progress, robot status and results on a terminal (Cyclone, C).
+# Its formatting and per-robot state are a library of their own, for the unit tests.
+add_library(evoloop_monitor_format STATIC monitor/monitor_format.c)
+target_include_directories(evoloop_monitor_format PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(evoloop_monitor_format PUBLIC evoloop_msgs_cyclone)
+target_compile_options(evoloop_monitor_format PRIVATE -Wall -Wextra)
+
+add_executable(evoloop-monitor monitor/main.c)
+target_link_libraries(evoloop-monitor PRIVATE evoloop_monitor_format evoloop_cyclone)
+target_compile_options(evoloop-monitor PRIVATE -Wall -Wextra)

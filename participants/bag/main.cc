@@ -1,0 +1,119 @@
+// evoloop-bag: records DDS topics of any type into a ROS 2 bag (rosbag2's sqlite3 storage),
+// plays a bag back with its recorded timing or in lockstep with a consumer, and shows what a
+// bag holds. Bags recorded by ROS 2 play here and bags recorded here play in ROS 2.
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+
+#include "bag/bag_reader.h"
+#include "bag/info.h"
+#include "bag/names.h"
+#include "participants/bag/player.h"
+#include "participants/bag/recorder.h"
+#include "participants/common/cli.h"
+#include "participants/common/options.h"
+#include "participants/common/shutdown.h"
+#include "participants/common/topic_names.h"
+
+namespace {
+
+constexpr double kBytesPerMiB = 1024.0 * 1024.0;
+
+std::vector<std::string> DdsNames(const std::vector<std::string>& topics) {
+  std::vector<std::string> out;
+  for (const std::string& t : topics) out.push_back(evoloop::bag::TopicArgumentToDds(t));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  evoloop::ShutdownSignal shutdown;  // first, before any thread exists
+  CLI::App app{"ROS 2 bags (rosbag2 sqlite3 storage) of evoloop's DDS topics: record, play, info",
+               "evoloop-bag"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  evoloop::AddLoggingFlags(app, log_level);
+  app.fallthrough();
+  evoloop::dds::DdsFlags dds_flags;
+
+  CLI::App* record = app.add_subcommand("record", "record topics into a new bag folder");
+  std::vector<std::string> record_topics;
+  double max_size_mib = 0;
+  double max_duration_s = 0;
+  evoloop::bag::RecordOptions record_options;
+  record->add_option("-o,--output", record_options.folder, "the new bag folder")->required();
+  record->add_option("topics", record_topics,
+                     "topics to record, ROS (/camera/rgb/image_raw) or DDS (rt/...) names");
+  record->add_flag("-a,--all", record_options.all, "record every ROS 2 topic (rt/...) published");
+  record->add_option("--max-size", max_size_mib, "start a new .db3 file every this many MiB")
+      ->check(CLI::PositiveNumber);
+  record->add_option("--max-duration", max_duration_s, "start a new .db3 file every this many s")
+      ->check(CLI::PositiveNumber);
+  evoloop::dds::AddDdsFlags(*record, dds_flags);
+
+  CLI::App* play = app.add_subcommand("play", "publish a bag's messages");
+  evoloop::bag::PlayOptions play_options;
+  std::vector<std::string> play_topics;
+  play->add_option("bag", play_options.folder, "the bag folder")->required();
+  play->add_option("-r,--rate", play_options.rate, "play this many times faster than recorded")
+      ->check(CLI::Range(1e-3, 1e6));
+  play->add_flag("-l,--loop", play_options.loop, "start again at the end, until Ctrl-C");
+  play->add_option("--start", play_options.start_s, "skip this many s of the bag's beginning")
+      ->check(CLI::NonNegativeNumber);
+  play->add_option("--topics", play_topics, "play only these topics (ROS or DDS names)");
+  play->add_option("--lockstep", play_options.lockstep_topic,
+                   "after each frame wait for its answer on this topic (e.g. rt/slam/info)");
+  play->add_option("--lockstep-driver", play_options.lockstep_driver,
+                   "the frames that wait for an answer (default rt/camera/rgb/image_raw)");
+  play->add_option("--lockstep-timeout", play_options.lockstep_timeout_s,
+                   "s to wait for one answer (0: as long as it takes)")
+      ->check(CLI::NonNegativeNumber);
+  play->add_flag("--wait-for-readers", play_options.wait_for_readers,
+                 "start once every played topic has a reader");
+  bool no_clock = false;
+  play->add_flag("--no-clock", no_clock, "do not publish rt/clock for a bag without a clock");
+  evoloop::dds::AddDdsFlags(*play, dds_flags);
+
+  CLI::App* info = app.add_subcommand("info", "show what a bag holds");
+  std::string info_folder;
+  info->add_option("bag", info_folder, "the bag folder")->required();
+
+  return evoloop::RunMain(app, argc, argv, [&] {
+    evoloop::SetUpLogging("bag", log_level);
+    if (info->parsed()) {
+      evoloop::bag::BagReader reader(info_folder);
+      std::cout << evoloop::bag::FormatInfo(reader.Summary());
+      return 0;
+    }
+    if (record->parsed()) {
+      if (record_topics.empty() && !record_options.all) {
+        throw std::runtime_error("record needs topics to record, or --all");
+      }
+      if (!dds_flags.topic_namespace.empty()) {
+        throw std::runtime_error("record takes whole topic names; --namespace is for play");
+      }
+      record_options.topics = DdsNames(record_topics);
+      record_options.max_file_bytes =
+          static_cast<uint64_t>(std::llround(max_size_mib * kBytesPerMiB));
+      record_options.max_file_duration_ns =
+          static_cast<int64_t>(std::llround(max_duration_s * 1e9));
+      const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-bag");
+      evoloop::bag::Recorder recorder(record_options, dds_options);
+      recorder.Run(shutdown);
+      return 0;
+    }
+    play_options.topics = DdsNames(play_topics);
+    if (!play_options.lockstep_topic.empty()) {
+      play_options.lockstep_topic = evoloop::bag::TopicArgumentToDds(play_options.lockstep_topic);
+    }
+    play_options.lockstep_driver = evoloop::bag::TopicArgumentToDds(play_options.lockstep_driver);
+    play_options.publish_clock = !no_clock;
+    const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-bag");
+    evoloop::bag::Player player(play_options, dds_options);
+    player.Run(shutdown);
+    return 0;
+  });
+}

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Bad input to evoloop-bag: each case gives exactly one error line naming the problem and a
+# non-zero exit (1; 2 for a bad command line), never a stack dump or a hang.
+# usage: bag_cli_errors.sh [SHARED_DATA_DIR]  (EVOLOOP_SHARED_DATA overrides it)
+set -u
+bin=$EVOLOOP_BIN
+shared=${EVOLOOP_SHARED_DATA:-${1:-}}
+failures=0
+
+# expect EXIT_CODE PATTERN COMMAND...
+expect() {
+  local want=$1 pattern=$2
+  shift 2
+  local out rc lines
+  out=$(timeout 30 "$@" 2>&1 </dev/null)
+  rc=$?
+  lines=$(printf '%s\n' "$out" | grep -c .)
+  if [ "$rc" -ne "$want" ] || [ "$lines" -ne 1 ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $want), $lines line(s), pattern '$pattern':"
+    printf '%s\n' "$out" | head -n 5 | sed 's/^/    /'
+    failures=$((failures + 1))
+  else
+    echo "ok: $* -> $out"
+  fi
+}
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# A bag of our own (nothing published: schema only), then a truncated copy of it.
+"$bin/evoloop-bag" record -o "$tmp/own" --all --log-level warn &
+rec=$!
+sleep 1
+kill -INT $rec
+wait $rec || { echo "FAIL: record of an empty bag exited $?"; failures=$((failures + 1)); }
+cp -r "$tmp/own" "$tmp/cut"
+size=$(stat -c %s "$tmp/cut/own_0.db3")
+truncate -s $((size / 2)) "$tmp/cut/own_0.db3"
+expect 1 "own_0.db3 is truncated ($((size / 2)) of $size bytes)" "$bin/evoloop-bag" info "$tmp/cut"
+expect 1 "own_0.db3 is truncated" "$bin/evoloop-bag" play "$tmp/cut"
+rm "$tmp/cut/metadata.yaml"
+expect 1 "own_0.db3 is truncated" "$bin/evoloop-bag" info "$tmp/cut"
+
+mkdir -p "$tmp/garbage"
+head -c 10000 /dev/urandom >"$tmp/garbage/garbage_0.db3"
+expect 1 "garbage_0.db3 is not an SQLite file" "$bin/evoloop-bag" info "$tmp/garbage"
+expect 1 "garbage_0.db3 is not an SQLite file" "$bin/evoloop-bag" play "$tmp/garbage"
+
+mkdir -p "$tmp/mcap"
+printf 'rosbag2_bagfile_information:\n  version: 8\n  storage_identifier: mcap\n  relative_file_paths:\n    - mcap_0.mcap\n' \
+  >"$tmp/mcap/metadata.yaml"
+expect 1 "has storage 'mcap'; evoloop-bag reads sqlite3 bags only" "$bin/evoloop-bag" info "$tmp/mcap"
+expect 1 "has storage 'mcap'" "$bin/evoloop-bag" play "$tmp/mcap"
+
+expect 1 "no bag folder /no/such/bag" "$bin/evoloop-bag" info /no/such/bag
+expect 1 "no bag folder /no/such/bag" "$bin/evoloop-bag" play /no/such/bag
+mkdir -p "$tmp/empty"
+expect 1 "has no .db3 file" "$bin/evoloop-bag" info "$tmp/empty"
+expect 1 "bag folder $tmp/own already exists" "$bin/evoloop-bag" record -o "$tmp/own" --all
+expect 1 "record needs topics to record, or --all" "$bin/evoloop-bag" record -o "$tmp/new"
+expect 1 "topic rt/nope is not in bag" "$bin/evoloop-bag" play "$tmp/own" --topics /nope
+expect 1 "lockstep needs rt/camera/rgb/image_raw" "$bin/evoloop-bag" play "$tmp/own" --lockstep rt/slam/info
+expect 2 "bogus" "$bin/evoloop-bag" play "$tmp/own" --bogus
+expect 2 "rate" "$bin/evoloop-bag" play "$tmp/own" --rate 0
+expect 2 "subcommand" "$bin/evoloop-bag"
+expect 2 "output" "$bin/evoloop-bag" record /topic
+
+if [ -n "$shared" ] && [ -d "$shared/rosbag2/talker" ]; then
+  mkdir -p "$tmp/talker"
+  cp "$shared/rosbag2/talker/metadata.yaml" "$shared/rosbag2/talker/talker.db3" "$tmp/talker/"
+  chmod u+w "$tmp/talker/"*
+  truncate -s 12000 "$tmp/talker/talker.db3"
+  expect 1 "talker.db3 is truncated (12000 of 28672 bytes)" "$bin/evoloop-bag" info "$tmp/talker"
+  expect 1 "talker.db3 is truncated" "$bin/evoloop-bag" play "$tmp/talker"
+else
+  echo "skipped: the ROS 2 talker bag (no shared data at '$shared')"
+fi
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures case(s) failed"
+  exit 1
+fi
+echo "all cases passed"
