@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Bad input to evoloop-monitor: each case gives exactly one error line naming the problem and
+# exit 2 (usage) or 1 (a value the program cannot use), never a hang.
+set -u
+monitor=$EVOLOOP_BIN/evoloop-monitor
+failures=0
+
+# expect EXIT_CODE PATTERN COMMAND...
+expect() {
+  local want=$1 pattern=$2
+  shift 2
+  local out rc lines
+  out=$(timeout 20 "$@" 2>&1 </dev/null)
+  rc=$?
+  lines=$(printf '%s\n' "$out" | grep -c .)
+  if [ "$rc" -ne "$want" ] || [ "$lines" -ne 1 ] || ! grep -q -- "$pattern" <<<"$out"; then
+    echo "FAIL: $* -> exit $rc (want $want), $lines line(s), pattern '$pattern':"
+    printf '%s\n' "$out" | head -n 5 | sed 's/^/    /'
+    failures=$((failures + 1))
+  else
+    echo "ok: $* -> $out"
+  fi
+}
+
+expect 2 "unknown or incomplete option '--bogus'" "$monitor" --bogus
+expect 2 "unknown or incomplete option '--count'" "$monitor" --count
+expect 2 "unexpected argument 'extra'" "$monitor" extra
+expect 2 "count takes" "$monitor" --count 0
+expect 2 "count takes" "$monitor" --count 2.5
+expect 2 "timeout takes" "$monitor" --timeout -1
+expect 2 "domain takes an integer" "$monitor" --domain x
+expect 2 "exclude each other" "$monitor" --once --count 3
+expect 1 "domain id 300" "$monitor" --domain 300
+expect 1 "ROS_DOMAIN_ID 'x1'" env ROS_DOMAIN_ID=x1 "$monitor"
+expect 1 "namespace '1r' is not a ROS 2 name" "$monitor" --namespace 1r
+expect 1 "namespace 'r1/' is not a ROS 2 name" "$monitor" --namespace r1/
+expect 1 "nothing arrived for 0.5 s" "$monitor" --timeout 0.5
+expect 1 "no SLAM info sample on rt/r1/slam/info for 0.5 s (0 of 3)" "$monitor" --namespace r1 --count 3 --timeout 0.5
+
+# --help is not an error: usage on stdout, exit 0.
+if ! "$monitor" --help | grep -q "usage: evoloop-monitor"; then
+  echo "FAIL: --help"
+  failures=$((failures + 1))
+fi
+
+echo "monitor_cli_errors: $failures failure(s)"
+[ "$failures" -eq 0 ]
