@@ -33,10 +33,13 @@ using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalizer>;
 
 std::string TalkerBagPath() { return evoloop::testing::SharedDataPath("rosbag2/talker/talker.db3"); }
 
-// Read-only: the shared data folder is not writable, and a test must not change it.
+// Read-only and immutable: the shared data folder must not change, and a WAL-mode bag opened
+// merely read-only still gets -shm and -wal files created beside it.
 Db OpenReadOnly(const std::string& path) {
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+  const std::string uri = "file:" + path + "?immutable=1";
+  const int rc =
+      sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   Db db(raw);
   if (rc != SQLITE_OK) {
     ADD_FAILURE() << "cannot open " << path << ": " << (raw ? sqlite3_errmsg(raw) : "no memory");
