@@ -28,3 +28,16 @@ function(evoloop_add_gtest target)
   target_compile_definitions(${target} PRIVATE EVOLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 30)
 endfunction()
+
+# A multi-process test: a GoogleTest executable that starts evoloop's programs (from
+# $EVOLOOP_BIN) and talks DDS to them, run whole in a private network namespace.
+#   evoloop_add_process_test(NAME name SOURCES a.cc ... LIBS libs... [TIMEOUT s])
+function(evoloop_add_process_test)
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  set(target ${ARG_NAME}_test)
+  add_executable(${target} ${ARG_SOURCES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE EVOLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest_main evoloop_warnings)
+  evoloop_add_dds_test(NAME ${ARG_NAME} COMMAND $<TARGET_FILE:${target}> TIMEOUT ${ARG_TIMEOUT})
+endfunction()

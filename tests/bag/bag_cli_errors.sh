@@ -5,24 +5,7 @@
 set -u
 bin=$EVOLOOP_BIN
 shared=${EVOLOOP_SHARED_DATA:-${1:-}}
-failures=0
-
-# expect EXIT_CODE PATTERN COMMAND...
-expect() {
-  local want=$1 pattern=$2
-  shift 2
-  local out rc lines
-  out=$(timeout 30 "$@" 2>&1 </dev/null)
-  rc=$?
-  lines=$(printf '%s\n' "$out" | grep -c .)
-  if [ "$rc" -ne "$want" ] || [ "$lines" -ne 1 ] || ! grep -q -- "$pattern" <<<"$out"; then
-    echo "FAIL: $* -> exit $rc (want $want), $lines line(s), pattern '$pattern':"
-    printf '%s\n' "$out" | head -n 5 | sed 's/^/    /'
-    failures=$((failures + 1))
-  else
-    echo "ok: $* -> $out"
-  fi
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/expect_one_line.sh"
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
