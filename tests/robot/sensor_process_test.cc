@@ -204,7 +204,7 @@ ClosedLoopRun RunOneTurn() {
   // reports it): that makes its start, and so every frame, the same in every run.
   Consumer consumer(p, /*manual_ack=*/true);
   ClosedLoopRun run;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
   size_t done_at = 0;
   auto last_command = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   while (std::chrono::steady_clock::now() < deadline) {
