@@ -170,6 +170,9 @@ void SlamNode::Spin(ShutdownSignal& shutdown) {
 }
 
 void SlamNode::ProcessReady(ShutdownSignal& shutdown) {
+  // Asked before taking mutex_: Fast DDS answers under the reader's own lock, and the readers'
+  // callbacks take mutex_ while Fast DDS holds that lock. Asking under mutex_ deadlocked.
+  const bool depth_expected = depth_reader_.MatchedWriters() > 0;
   std::unique_lock<std::mutex> lock(mutex_);
   arrived_.wait_for(lock, std::chrono::milliseconds(20), [&] { return !pending_.empty(); });
   while (!pending_.empty() && !shutdown.Requested()) {
@@ -177,7 +180,6 @@ void SlamNode::ProcessReady(ShutdownSignal& shutdown) {
     auto depth = depth_.find(front.stamp_ns);
     auto info = info_.find(front.stamp_ns);
     // A frame waits briefly for its depth image when a depth stream exists.
-    const bool depth_expected = depth_reader_.MatchedWriters() > 0;
     const double waited =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - front.arrived).count();
     if ((depth == depth_.end() && depth_expected) || info == info_.end()) {
