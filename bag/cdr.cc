@@ -1,5 +1,7 @@
 #include "bag/cdr.h"
 
+#include <utility>
+
 namespace evoloop::bag {
 namespace {
 
@@ -23,6 +25,24 @@ uint32_t ReadU32(const uint8_t* p, bool little_endian) {
          static_cast<uint32_t>(p[1]) << 16 | static_cast<uint32_t>(p[0]) << 24;
 }
 
+void WriteU32(uint8_t* p, uint32_t value, bool little_endian) {
+  for (int i = 0; i < 4; ++i) {
+    const int shift = little_endian ? 8 * i : 8 * (3 - i);
+    p[i] = static_cast<uint8_t>(value >> shift);
+  }
+}
+
+// A time in ns as ROS's (int32 sec, uint32 nanosec >= 0).
+std::pair<int32_t, uint32_t> SplitNs(int64_t time_ns) {
+  int64_t sec = time_ns / kNsPerSecond;
+  int64_t nanosec = time_ns % kNsPerSecond;
+  if (nanosec < 0) {
+    nanosec += kNsPerSecond;
+    sec -= 1;
+  }
+  return {static_cast<int32_t>(sec), static_cast<uint32_t>(nanosec)};
+}
+
 void AppendU32(std::vector<uint8_t>& out, uint32_t value) {
   for (int shift = 0; shift < 32; shift += 8) out.push_back(static_cast<uint8_t>(value >> shift));
 }
@@ -37,16 +57,20 @@ std::optional<int64_t> HeaderStampNs(const uint8_t* data, size_t size) {
   return static_cast<int64_t>(sec) * kNsPerSecond + nanosec;
 }
 
+bool SetHeaderStampNs(std::vector<uint8_t>& payload, int64_t stamp_ns) {
+  const std::optional<bool> little = LittleEndian(payload.data(), payload.size());
+  if (!little || payload.size() < kHeaderBytes + 8) return false;
+  const auto [sec, nanosec] = SplitNs(stamp_ns);
+  WriteU32(payload.data() + kHeaderBytes, static_cast<uint32_t>(sec), *little);
+  WriteU32(payload.data() + kHeaderBytes + 4, nanosec, *little);
+  return true;
+}
+
 std::vector<uint8_t> EncodeClock(int64_t time_ns) {
-  int64_t sec = time_ns / kNsPerSecond;
-  int64_t nanosec = time_ns % kNsPerSecond;
-  if (nanosec < 0) {
-    nanosec += kNsPerSecond;
-    sec -= 1;
-  }
+  const auto [sec, nanosec] = SplitNs(time_ns);
   std::vector<uint8_t> out{0x00, 0x01, 0x00, 0x00};
-  AppendU32(out, static_cast<uint32_t>(static_cast<int32_t>(sec)));
-  AppendU32(out, static_cast<uint32_t>(nanosec));
+  AppendU32(out, static_cast<uint32_t>(sec));
+  AppendU32(out, nanosec);
   return out;
 }
 

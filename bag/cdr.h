@@ -21,6 +21,10 @@ inline std::optional<int64_t> HeaderStampNs(const std::vector<uint8_t>& payload)
   return HeaderStampNs(payload.data(), payload.size());
 }
 
+// Rewrites that header stamp in place (same layout as above); false when the payload is not CDR
+// or too short, and then it is left as it was.
+bool SetHeaderStampNs(std::vector<uint8_t>& payload, int64_t stamp_ns);
+
 // A rosgraph_msgs/Clock payload (little endian) for a time in ns.
 std::vector<uint8_t> EncodeClock(int64_t time_ns);
 

@@ -26,6 +26,23 @@ TEST(BagCdr, ClockEncodesAsRos2Does) {
   EXPECT_EQ(HeaderStampNs(EncodeClock(-1)), -1);
 }
 
+TEST(BagCdr, HeaderStampRewrittenInPlaceInBothByteOrders) {
+  std::vector<uint8_t> little{0x00, 0x01, 0x00, 0x00, 0xFB, 0x65, 0x86, 0x5E, 0xEB,
+                              0x42, 0xB3, 0x06, 0x01, 0x00, 0x00, 0x00, 0x00};
+  std::vector<uint8_t> big{0x00, 0x00, 0x00, 0x00, 0x5E, 0x86, 0x65, 0xFB, 0x06, 0xB3, 0x42, 0xEB};
+  const std::vector<uint8_t> little_tail(little.begin() + 12, little.end());
+  ASSERT_TRUE(SetHeaderStampNs(little, 61'000'000'007));
+  ASSERT_TRUE(SetHeaderStampNs(big, -1));
+  EXPECT_EQ(HeaderStampNs(little), 61'000'000'007);
+  EXPECT_EQ(HeaderStampNs(big), -1);  // sec -1, nanosec 999999999
+  EXPECT_EQ(big, (std::vector<uint8_t>{0x00, 0x00, 0x00, 0x00, 0xFF, 0xFF, 0xFF, 0xFF, 0x3B, 0x9A,
+                                       0xC9, 0xFF}));
+  EXPECT_EQ(std::vector<uint8_t>(little.begin() + 12, little.end()), little_tail);
+  std::vector<uint8_t> short_one{0x00, 0x01, 0x00, 0x00, 1, 2, 3};
+  EXPECT_FALSE(SetHeaderStampNs(short_one, 5));
+  EXPECT_EQ(short_one, (std::vector<uint8_t>{0x00, 0x01, 0x00, 0x00, 1, 2, 3}));
+}
+
 TEST(BagCdr, StringPayload) {
   const std::vector<uint8_t> hello{0x00, 0x01, 0x00, 0x00, 0x03, 0x00, 0x00, 0x00, 'h', 'i', 0};
   EXPECT_EQ(DecodeString(hello), "hi");
