@@ -21,7 +21,7 @@ const std::vector<std::string> kGaKeys = {
     "elitism",    "seed"};
 const std::vector<std::string> kGeneKeys = {"name", "min", "max", "integer", "bits"};
 const std::vector<std::string> kFitnessKeys = {"kind", "false_positive_penalty"};
-const std::vector<std::string> kEvaluationKeys = {"timeout_s", "max_attempts"};
+const std::vector<std::string> kEvaluationKeys = {"timeout_s", "max_attempts", "same_noise"};
 
 std::string Join(const std::vector<std::string>& words) {
   std::string text;
@@ -206,6 +206,9 @@ void ReadEvaluation(YamlReader& reader, const YAML::Node& node, EvaluationOption
   if (node["max_attempts"]) {
     evaluation->max_attempts = reader.Int(node["max_attempts"], "evaluation.max_attempts");
   }
+  if (node["same_noise"]) {
+    evaluation->same_noise = reader.Bool(node["same_noise"], "evaluation.same_noise");
+  }
 }
 
 std::string Got(double v) { return " (got " + FormatDouble(v) + ")"; }
@@ -240,7 +243,8 @@ bool operator==(const FitnessOptions& a, const FitnessOptions& b) {
 }
 
 bool operator==(const EvaluationOptions& a, const EvaluationOptions& b) {
-  return a.timeout_s == b.timeout_s && a.max_attempts == b.max_attempts;
+  return a.timeout_s == b.timeout_s && a.max_attempts == b.max_attempts &&
+         a.same_noise == b.same_noise;
 }
 
 bool operator==(const GaConfig& a, const GaConfig& b) {
@@ -357,7 +361,8 @@ std::string ToYaml(const GaConfig& config) {
       << "  false_positive_penalty: " << FormatDouble(config.fitness.false_positive_penalty) << "\n"
       << "evaluation:\n"
       << "  timeout_s: " << FormatDouble(config.evaluation.timeout_s) << "\n"
-      << "  max_attempts: " << config.evaluation.max_attempts << "\n";
+      << "  max_attempts: " << config.evaluation.max_attempts << "\n"
+      << "  same_noise: " << (config.evaluation.same_noise ? "true" : "false") << "\n";
   return out.str();
 }
 

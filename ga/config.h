@@ -27,6 +27,10 @@ struct GaOptions {
 struct EvaluationOptions {
   double timeout_s = 120;  // robot time an episode may take
   int max_attempts = 3;    // tries of one individual before the run stops
+  // false: every evaluation gets its own simulator noise, as every run of a real robot differs.
+  // true: all of them get the same noise, so every candidate sees the same episode (common
+  // random numbers, and what an evaluation from one recorded episode gives).
+  bool same_noise = false;
 };
 
 struct GaConfig {

@@ -25,3 +25,4 @@ fitness:
 evaluation:
   timeout_s: 120               # robot time one episode may take, s
   max_attempts: 3              # tries of one individual (failures, timeouts) before giving up
+  same_noise: false            # true: every evaluation sees the same simulated episode

@@ -145,7 +145,9 @@ Job Evolution::MakeJob(const ga::Individual& individual) const {
   job.prediction_lc = d.prediction_lc;
   job.parameters = d.parameters;
   job.noise_seed =
-      NoiseSeed(run_.config.ga.seed, "evolve", individual.generation, individual.index);
+      run_.config.evaluation.same_noise
+          ? NoiseSeed(run_.config.ga.seed, "evolve", 0, 0)
+          : NoiseSeed(run_.config.ga.seed, "evolve", individual.generation, individual.index);
   return job;
 }
 

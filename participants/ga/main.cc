@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   std::string config_file, fitness, resume_dir;
   int64_t seed = -1;
   int population = -1, generations = -1;  // -1: as in the config
-  bool extended = false;
+  bool extended = false, same_noise = false;
   auto* evolve_cmd = app.add_subcommand("evolve", "run the GA (docs/ga.md)");
   auto* out_option = evolve_cmd->add_option("--out", evolve.out_dir, "output folder of a new run");
   evolve_cmd->add_option("--resume", resume_dir, "continue the run in this folder")
@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   evolve_cmd->add_option("--population", population, "overrides ga.population");
   evolve_cmd->add_option("--generations", generations, "overrides ga.generations");
   evolve_cmd->add_flag("--extended", extended, "evolve the extended chromosome too");
+  evolve_cmd->add_flag("--same-noise", same_noise,
+                       "sets evaluation.same_noise: every evaluation sees the same episode");
   evolve_cmd->add_option("--wait-for-robots", evolve.episode.wait_for_robots_s,
                          "s to wait for the first robot");
 
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
     if (evolve.resume) {
       evolve.out_dir = resume_dir;
       if (!config_file.empty() || seed >= 0 || !fitness.empty() || population >= 0 ||
-          generations >= 0 || extended) {
+          generations >= 0 || extended || same_noise) {
         spdlog::warn("--resume continues with the run's own config; other GA flags are ignored");
       }
     } else {
@@ -81,6 +83,7 @@ int main(int argc, char** argv) {
       if (population >= 0) evolve.config.ga.population = population;
       if (generations >= 0) evolve.config.ga.generations = generations;
       if (extended) evolve.config.extended = true;
+      if (same_noise) evolve.config.evaluation.same_noise = true;
       evoloop::ga::Validate(evolve.config);
     }
     evoloop::dds::Participant participant(dds_options);

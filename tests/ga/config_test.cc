@@ -52,6 +52,7 @@ TEST(GaConfig, DefaultsAreThePaper) {
   EXPECT_EQ(config.fitness.false_positive_penalty, 2.0);
   EXPECT_EQ(config.evaluation.timeout_s, 120.0);
   EXPECT_EQ(config.evaluation.max_attempts, 3);
+  EXPECT_FALSE(config.evaluation.same_noise);
   EXPECT_NO_THROW(Validate(config));
   EXPECT_EQ(ParseConfig("", "empty.yaml"), config);
   EXPECT_EQ(ParseConfig("# only a comment\n", "comment.yaml"), config);
@@ -88,6 +89,7 @@ TEST(GaConfig, YamlRoundTripOfEveryField) {
       [](GaConfig& c) { c.fitness.false_positive_penalty = 0.25; },
       [](GaConfig& c) { c.evaluation.timeout_s = 33.5; },
       [](GaConfig& c) { c.evaluation.max_attempts = 1; },
+      [](GaConfig& c) { c.evaluation.same_noise = true; },
   };
   for (size_t i = 0; i < edits.size(); ++i) {
     GaConfig config = DefaultConfig();
@@ -112,7 +114,7 @@ extended_genes:
     max: 0.3
   - {name: Mem/STMSize, min: 5, max: 15, integer: true, bits: 4}
 fitness: {kind: precision_aware, false_positive_penalty: 1}
-evaluation: {timeout_s: 60}
+evaluation: {timeout_s: 60, same_noise: true}
 )",
                                       "hand.yaml");
   EXPECT_EQ(config.ga.population, 8);
@@ -127,6 +129,7 @@ evaluation: {timeout_s: 60}
   EXPECT_EQ(config.fitness.false_positive_penalty, 1.0);
   EXPECT_EQ(config.evaluation.timeout_s, 60.0);
   EXPECT_EQ(config.evaluation.max_attempts, 3);
+  EXPECT_TRUE(config.evaluation.same_noise);
 }
 
 TEST(GaConfig, InvalidValuesNameTheKey) {
@@ -144,6 +147,7 @@ TEST(GaConfig, InvalidValuesNameTheKey) {
   ExpectError("fitness: {false_positive_penalty: -1}", "fitness.false_positive_penalty");
   ExpectError("evaluation: {timeout_s: 0}", "evaluation.timeout_s");
   ExpectError("evaluation: {max_attempts: 0}", "evaluation.max_attempts");
+  ExpectError("evaluation: {same_noise: sometimes}", "evaluation.same_noise");
   ExpectError("extended_genes: [{name: A, min: 1, max: 1}]", "extended_genes[0].min");
   ExpectError("extended_genes: [{name: A, min: 2, max: 1}]", "extended_genes[0].min");
   ExpectError("extended_genes: [{name: A, min: 0, max: 1}, {name: B, min: 0, max: .inf}]",
