@@ -66,8 +66,8 @@ add_library(evoloop_bag_dds STATIC bag/raw_type.cc bag/raw_endpoints.cc)
 target_include_directories(evoloop_bag_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evoloop_bag_dds PUBLIC evoloop_dds evoloop_bag PRIVATE evoloop_warnings)
 
-add_executable(evoloop-bag bag/main.cc bag/discovery.cc bag/lockstep_acks.cc bag/player.cc
-               bag/recorder.cc)
+add_executable(evoloop-bag bag/main.cc bag/discovery.cc bag/episode_server.cc
+               bag/lockstep_acks.cc bag/player.cc bag/recorded_episode.cc bag/recorder.cc)
 target_link_libraries(evoloop-bag PRIVATE evoloop_bag_dds evoloop_bag evoloop_dds CLI11::CLI11
                       evoloop_warnings)
 

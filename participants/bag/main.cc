@@ -1,6 +1,7 @@
 // evoloop-bag: records DDS topics of any type into a ROS 2 bag (rosbag2's sqlite3 storage),
-// plays a bag back with its recorded timing or in lockstep with a consumer, and shows what a
-// bag holds. Bags recorded by ROS 2 play here and bags recorded here play in ROS 2.
+// plays a bag back with its recorded timing or in lockstep with a consumer, serves a recorded
+// episode in place of a robot, and shows what a bag holds. Bags recorded by ROS 2 play here and
+// bags recorded here play in ROS 2.
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
@@ -10,6 +11,7 @@
 #include "bag/bag_reader.h"
 #include "bag/info.h"
 #include "bag/names.h"
+#include "participants/bag/episode_server.h"
 #include "participants/bag/player.h"
 #include "participants/bag/recorder.h"
 #include "participants/common/cli.h"
@@ -31,8 +33,9 @@ std::vector<std::string> DdsNames(const std::vector<std::string>& topics) {
 
 int main(int argc, char** argv) {
   evoloop::ShutdownSignal shutdown;  // first, before any thread exists
-  CLI::App app{"ROS 2 bags (rosbag2 sqlite3 storage) of evoloop's DDS topics: record, play, info",
-               "evoloop-bag"};
+  CLI::App app{
+      "ROS 2 bags (rosbag2 sqlite3 storage) of evoloop's DDS topics: record, play, serve, info",
+      "evoloop-bag"};
   app.require_subcommand(1);
   std::string log_level = "info";
   evoloop::AddLoggingFlags(app, log_level);
@@ -77,6 +80,23 @@ int main(int argc, char** argv) {
   play->add_flag("--no-clock", no_clock, "do not publish rt/clock for a bag without a clock");
   evoloop::dds::AddDdsFlags(*play, dds_flags);
 
+  CLI::App* serve = app.add_subcommand(
+      "serve", "replay a recorded episode, in lockstep with the SLAM, for every episode started");
+  evoloop::bag::ServeOptions serve_options;
+  serve->add_option("bag", serve_options.folder, "the bag folder")->required();
+  serve->add_option("--robot-id", serve_options.robot_id, "answer episode commands for this robot");
+  serve
+      ->add_option("--episode", serve_options.episode,
+                   "which recorded episode that ran to the end (1: the first)")
+      ->check(CLI::PositiveNumber);
+  serve->add_option("--recorded-namespace", serve_options.recorded_namespace,
+                    "the namespace the robot was recorded in");
+  serve
+      ->add_option("--heartbeat-timeout", serve_options.heartbeat_timeout_s,
+                   "s without a heartbeat before a replayed episode aborts")
+      ->check(CLI::PositiveNumber);
+  evoloop::dds::AddDdsFlags(*serve, dds_flags);
+
   CLI::App* info = app.add_subcommand("info", "show what a bag holds");
   std::string info_folder;
   info->add_option("bag", info_folder, "the bag folder")->required();
@@ -103,6 +123,12 @@ int main(int argc, char** argv) {
       const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-bag");
       evoloop::bag::Recorder recorder(record_options, dds_options);
       recorder.Run(shutdown);
+      return 0;
+    }
+    if (serve->parsed()) {
+      const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-bag");
+      evoloop::bag::EpisodeServer server(serve_options, dds_options);
+      server.Run(shutdown);
       return 0;
     }
     play_options.topics = DdsNames(play_topics);

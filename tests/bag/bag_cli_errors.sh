@@ -43,6 +43,11 @@ expect 1 "bag folder $tmp/own already exists" "$bin/evoloop-bag" record -o "$tmp
 expect 1 "record needs topics to record, or --all" "$bin/evoloop-bag" record -o "$tmp/new"
 expect 1 "topic rt/nope is not in bag" "$bin/evoloop-bag" play "$tmp/own" --topics /nope
 expect 1 "lockstep needs rt/camera/rgb/image_raw" "$bin/evoloop-bag" play "$tmp/own" --lockstep rt/slam/info
+expect 1 "holds no recorded episode: it needs /camera/rgb/image_raw and /evoloop/episode/status" \
+  "$bin/evoloop-bag" serve "$tmp/own"
+expect 1 "no bag folder /no/such/bag" "$bin/evoloop-bag" serve /no/such/bag
+expect 1 "own_0.db3 is truncated" "$bin/evoloop-bag" serve "$tmp/cut"
+expect 2 "episode" "$bin/evoloop-bag" serve "$tmp/own" --episode 0
 expect 2 "bogus" "$bin/evoloop-bag" play "$tmp/own" --bogus
 expect 2 "rate" "$bin/evoloop-bag" play "$tmp/own" --rate 0
 expect 2 "subcommand" "$bin/evoloop-bag"

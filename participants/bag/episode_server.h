@@ -1,0 +1,97 @@
+#ifndef EVOLOOP_PARTICIPANTS_BAG_EPISODE_SERVER_H_
+#define EVOLOOP_PARTICIPANTS_BAG_EPISODE_SERVER_H_
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bag/bag_reader.h"
+#include "evoloop_msgsPubSubTypes.h"
+#include "participants/bag/lockstep_acks.h"
+#include "participants/bag/raw_endpoints.h"
+#include "participants/bag/recorded_episode.h"
+#include "participants/common/options.h"
+#include "participants/common/reader.h"
+#include "participants/common/shutdown.h"
+#include "participants/common/topic_names.h"
+#include "participants/common/writer.h"
+
+namespace evoloop::bag {
+
+struct ServeOptions {
+  std::string folder;
+  std::string robot_id = "robot";  // answers episode commands for this robot
+  int episode = 1;                 // which recorded episode that ran to the end (1-based)
+  std::string recorded_namespace;  // the namespace the robot was recorded in
+  std::string lockstep_topic = EVOLOOP_TOPIC_SLAM_INFO;
+  double heartbeat_timeout_s = 2.0;  // wall time without a heartbeat before an episode aborts
+};
+
+// `evoloop-bag serve`: a recorded episode in place of a robot's base and camera. Each
+// EPISODE_START for the robot replays the episode, frame by frame in lockstep with the SLAM:
+// the base's statuses under the new episode id, odometry, true poses and camera frames, all
+// stamped after what was sent before. Every replay sends the same bytes but the stamps, so
+// every candidate an evaluation runner tries sees the same episode.
+class EpisodeServer {
+ public:
+  // Loads the episode (Error for a bad bag or a missing episode) before joining DDS.
+  EpisodeServer(const ServeOptions& options, const dds::ParticipantOptions& dds_options);
+  EpisodeServer(const EpisodeServer&) = delete;
+  EpisodeServer& operator=(const EpisodeServer&) = delete;
+
+  // Serves episodes until shutdown.
+  void Run(ShutdownSignal& shutdown);
+
+  const RecordedEpisode& episode() const { return episode_; }
+
+ private:
+  enum class Outcome { kDone, kAborted, kShutdown };
+
+  void OnCommand(const evoloop_msgs::msg::EpisodeCommand& command, const dds::WriterId& from);
+  // Why a start cannot be served (a plan the recording does not hold), or empty.
+  std::string Mismatch(const evoloop_msgs::msg::EpisodePlan& plan) const;
+  Outcome Replay(const std::string& episode_id, const dds::WriterId& commander,
+                 ShutdownSignal& shutdown);
+  // Sends a frame's messages at the replay's time; false on shutdown.
+  bool SendFrame(const std::vector<RecordedMessage>& frame, ShutdownSignal& shutdown);
+  bool SendMessage(const RecordedMessage& message, ShutdownSignal& shutdown);
+  void SendStatus(evoloop_msgs::msg::EpisodeStatus status, const std::string& episode_id,
+                  int64_t stamp_ns);
+  // Waits for the SLAM's answer to the frame at stamp_ns (resending it every second); false
+  // when the episode was aborted or on shutdown.
+  bool AwaitAnswer(int64_t stamp_ns, const EpisodeStep& step, const std::string& episode_id,
+                   bool check_heartbeat, ShutdownSignal& shutdown);
+  // Why the running episode must stop: an abort command, or (while the commander is meant to
+  // send them) heartbeats that stopped.
+  std::optional<std::string> AbortReason(const std::string& episode_id, bool check_heartbeat);
+
+  ServeOptions options_;
+  BagReader reader_;
+  RecordedEpisode episode_;
+  int64_t offset_ns_ = 0;  // added to every recorded stamp in the current replay
+  int64_t held_ns_ = 0;    // stamp of the frame a lockstep SLAM holds until the next start
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<evoloop_msgs::msg::EpisodeCommand> start_;  // a start waiting to be served
+  dds::WriterId start_from_;
+  std::string running_;  // the episode being replayed
+  dds::WriterId running_commander_;
+  std::chrono::steady_clock::time_point last_heartbeat_;
+  std::optional<std::string> abort_;
+
+  std::unique_ptr<dds::Participant> participant_;
+  std::vector<std::unique_ptr<RawWriter>> writers_;  // by bag topic index
+  std::unique_ptr<dds::Writer<evoloop_msgs::msg::EpisodeStatusPubSubType>> status_;
+  std::unique_ptr<dds::Reader<evoloop_msgs::msg::EpisodeCommandPubSubType>> commands_;
+  std::unique_ptr<LockstepAcks> acks_;
+};
+
+}  // namespace evoloop::bag
+
+#endif  // EVOLOOP_PARTICIPANTS_BAG_EPISODE_SERVER_H_
