@@ -5,7 +5,13 @@
 #
 # usage: launch_scripts/robot.sh --sim [--lockstep] [options]
 #        launch_scripts/robot.sh --backend tum:DIR|images:DIR|freenect [options]
+#        launch_scripts/robot.sh --replay BAG [options]
 #   --sim               simulated robot: base (kinematics, odometry drift) + rendered camera
+#   --replay BAG        no robot: every evaluation replays the episode recorded in BAG, in
+#                       lockstep into the SLAM (evoloop-bag serve; --episode N picks the N-th
+#                       complete episode of the bag, --recorded-namespace NS its namespace)
+#   --record BAG        also record what an evaluation needs to be replayed (camera, odometry,
+#                       true poses, episode commands and statuses, SLAM info) into BAG
 #   --lockstep          simulated time, one frame at a time after the SLAM's answer
 #                       (deterministic; as fast as the machine goes; camera at 1 Hz unless
 #                       --rate is given: RTAB-Map's detection rate, so every frame is processed)
@@ -24,6 +30,11 @@ bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
 backend=""
 lockstep=0
 robot_id=robot
+replay=""
+record=""
+namespace=""
+ns_args=()
+serve_args=()
 sensor_args=()
 slam_args=()
 dds_args=()
@@ -32,18 +43,38 @@ while [ $# -gt 0 ]; do
     --sim) backend=sim; shift ;;
     --backend) backend=${2:?--backend needs a value}; shift 2 ;;
     --lockstep) lockstep=1; shift ;;
+    --replay) replay=${2:?--replay needs a bag folder}; shift 2 ;;
+    --record) record=${2:?--record needs a bag folder}; shift 2 ;;
+    --episode|--recorded-namespace) serve_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --robot-id) robot_id=${2:?}; shift 2 ;;
     --preset|--world|--textures|--seed|--rate) sensor_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
-    --namespace|--domain|--profile|--transport) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --namespace) namespace=${2:?--namespace needs a value}; ns_args=(--namespace "$2"); shift 2 ;;
+    --domain|--profile|--transport) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --params) slam_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --slam-arg) slam_args+=("${2:?--slam-arg needs a value}"); shift 2 ;;
     --localhost) dds_args+=("$1"); shift ;;
-    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "robot.sh: error: unknown option '$1' (see launch_scripts/robot.sh --help)" >&2; exit 2 ;;
   esac
 done
+if [ -n "$replay" ]; then
+  if [ -n "$backend" ]; then
+    echo "robot.sh: error: --replay takes the place of the robot: no --sim or --backend with it" >&2
+    exit 2
+  fi
+  if [ ! -d "$replay" ]; then
+    echo "robot.sh: error: --replay: no bag folder '$replay'" >&2
+    exit 2
+  fi
+  backend="replay:$replay"
+  lockstep=1  # a replay answers the SLAM frame by frame
+fi
 if [ -z "$backend" ]; then
-  echo "robot.sh: error: choose --sim or --backend tum:DIR|images:DIR|freenect" >&2
+  echo "robot.sh: error: choose --sim, --backend tum:DIR|images:DIR|freenect or --replay BAG" >&2
+  exit 2
+fi
+if [ ${#serve_args[@]} -gt 0 ] && [ -z "$replay" ]; then
+  echo "robot.sh: error: --episode and --recorded-namespace go with --replay" >&2
   exit 2
 fi
 "$root/launch_scripts/setup"
@@ -60,15 +91,27 @@ if [ "$lockstep" = 1 ]; then
   case " ${sensor_args[*]} " in *" --rate "*) ;; *) sensor_args+=(--rate 1) ;; esac
 fi
 slam_args+=(--backend "$backend")
-if [ "$backend" = sim ]; then
+if [ -n "$record" ]; then
+  prefix=rt/${namespace:+$namespace/}
+  "$bin/evoloop-bag" record -o "$record" "${dds_args[@]}" \
+    "${prefix}camera/rgb/image_raw" "${prefix}camera/depth/image_raw" \
+    "${prefix}camera/rgb/camera_info" "${prefix}odom" "${prefix}sim/ground_truth" \
+    "${prefix}evoloop/episode/command" "${prefix}evoloop/episode/status" "${prefix}slam/info" \
+    "${prefix}clock" & pids+=($!)
+fi
+if [ -n "$replay" ]; then
+  "$bin/evoloop-bag" serve "$replay" "${dds_args[@]}" "${ns_args[@]}" --robot-id "$robot_id" \
+    "${serve_args[@]}" \
+    & pids+=($!)
+elif [ "$backend" = sim ]; then
   base_time=wall sensor_time=real
   if [ "$lockstep" = 1 ]; then base_time=sim sensor_time=lockstep; fi
-  "$bin/evoloop-base" "${dds_args[@]}" --robot-id "$robot_id" --time "$base_time" & pids+=($!)
-  "$bin/evoloop-sensor" "${dds_args[@]}" --backend sim --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
+  "$bin/evoloop-base" "${dds_args[@]}" "${ns_args[@]}" --robot-id "$robot_id" --time "$base_time" & pids+=($!)
+  "$bin/evoloop-sensor" "${dds_args[@]}" "${ns_args[@]}" --backend sim --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
 else
   sensor_time=real
   if [ "$lockstep" = 1 ]; then sensor_time=lockstep; fi
-  "$bin/evoloop-sensor" "${dds_args[@]}" --backend "$backend" --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
+  "$bin/evoloop-sensor" "${dds_args[@]}" "${ns_args[@]}" --backend "$backend" --time "$sensor_time" "${sensor_args[@]}" & pids+=($!)
 fi
 # The SLAM runs the evaluations: when it crashes it is started again (a running evaluation is
 # then retried by the coordinator); a clean exit (0) or Ctrl-C ends the robot.
@@ -76,7 +119,7 @@ supervise_slam() {
   local child=""
   trap '[ -n "$child" ] && kill "$child" 2>/dev/null; wait 2>/dev/null; exit 0' INT TERM
   while true; do
-    "$bin/evoloop-slam" "${dds_args[@]}" --robot-id "$robot_id" "${slam_args[@]}" &
+    "$bin/evoloop-slam" "${dds_args[@]}" "${ns_args[@]}" --robot-id "$robot_id" "${slam_args[@]}" &
     child=$!
     local rc=0
     wait "$child" || rc=$?
