@@ -15,7 +15,8 @@ evoloop_add_dds_test(NAME bag_cli_errors
                      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bag_cli_errors.sh
                              ${PROJECT_SOURCE_DIR}/../shared/data)
 
-# evoloop-ga from a recording: a run against the simulator recorded, then the same run with
-# evoloop-bag serve in place of the robot (and with the SLAM killed mid-replay).
+# evoloop-ga from a recording: a run against the simulator recorded, replayed twice into the
+# SLAM, then the same run with evoloop-bag serve in place of the robot (and with the SLAM killed
+# mid-replay).
 evoloop_add_process_test(NAME bag_ga_replay SOURCES ga_replay_test.cc TIMEOUT 900
-                         LIBS evoloop_ga_report spdlog::spdlog)
+                         LIBS evoloop_dds evoloop_ga_report spdlog::spdlog)

@@ -1,6 +1,7 @@
 // A GA run from a recording: a small run against the simulated robot in lockstep is recorded
-// (evoloop-bag record); then `evoloop-bag serve` replays the recorded episode in place of the
-// robot for every evaluation, and the same run writes the same evaluations, generations and
+// (evoloop-bag record). The recording played twice in lockstep into a fresh evoloop-slam gives
+// the same loop closures both times. Then `evoloop-bag serve` replays the recorded episode in place
+// of the robot for every evaluation, and the same run writes the same evaluations, generations and
 // best curve. Also: a SLAM killed in the middle of a replay, started again, and the run still
 // ends the same; an episode plan the recording does not hold is refused. Run inside a private
 // network namespace by ctest.
@@ -14,7 +15,12 @@
 #include <map>
 #include <thread>
 
+#include "evoloop_msgsPubSubTypes.h"
 #include "ga/run_files.h"
+#include "participants/common/options.h"
+#include "participants/common/qos.h"
+#include "participants/common/reader.h"
+#include "participants/common/topic_names.h"
 #include "tests/support/process.h"
 #include "tests/support/test_files.h"
 
@@ -115,6 +121,40 @@ std::pair<int, std::string> RunToEnd(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
 }
 
+// Each frame's answer from the SLAM: (stamp, node id, loop closure id), each stamp once.
+using Answers = std::map<int64_t, std::pair<int32_t, int32_t>>;
+
+// The bag's camera and odometry played in lockstep into a fresh evoloop-slam (mapping, no
+// evaluation): its answer to every frame.
+Answers ReplayIntoSlam(const fs::path& bag) {
+  dds::Participant p(dds::ResolveParticipantOptions({}, "answers"));
+  std::mutex mutex;
+  Answers answers;
+  dds::Reader<evoloop_msgs::msg::SlamInfoPubSubType> reader(
+      p, EVOLOOP_TOPIC_SLAM_INFO, dds::QosPreset::kFrameRecord,
+      {[&](const evoloop_msgs::msg::SlamInfo& m, const dds::WriterId&) {
+         const int64_t stamp =
+             int64_t{m.header().stamp().sec()} * 1'000'000'000 + m.header().stamp().nanosec();
+         std::lock_guard<std::mutex> lock(mutex);
+         answers.emplace(stamp, std::make_pair(m.ref_id(), m.loop_closure_id()));
+       },
+       {}});
+  Process slam("evoloop-slam", {"--log-level", "warn"});
+  Process play("evoloop-bag", {"play", bag.string(), "--lockstep", "rt/slam/info", "--topics",
+                               "rt/camera/rgb/image_raw", "rt/camera/depth/image_raw",
+                               "rt/camera/rgb/camera_info", "rt/odom", "--log-level", "warn"});
+  EXPECT_EQ(play.Wait(milliseconds(300000)), 0);
+  std::this_thread::sleep_for(milliseconds(500));  // the last answer on its way
+  std::lock_guard<std::mutex> lock(mutex);
+  return answers;
+}
+
+size_t LoopClosures(const Answers& answers) {
+  size_t n = 0;
+  for (const auto& [stamp, a] : answers) n += a.second != 0;
+  return n;
+}
+
 const std::vector<std::string> kRecorded = {
     "rt/camera/rgb/image_raw",   "rt/camera/depth/image_raw",
     "rt/camera/rgb/camera_info", "rt/odom",
@@ -146,6 +186,13 @@ TEST(GaReplay, ARunFromARecordingWritesWhatTheSimulatorRunWrote) {
   std::set<double> fitnesses;
   for (const auto& [id, o] : expected) fitnesses.insert(o.fitness);
   EXPECT_GT(fitnesses.size(), 1u) << "the candidates must differ, or the comparison is empty";
+
+  // The recording into the SLAM twice: every frame answered, the same loop closures.
+  const Answers first = ReplayIntoSlam(bag);
+  const Answers second = ReplayIntoSlam(bag);
+  EXPECT_GT(first.size(), 6u * 58u) << "six 3-turn episodes of 58 frames";
+  EXPECT_GT(LoopClosures(first), 0u);
+  EXPECT_EQ(first, second);
 
   // The robot replaced by the recording: the same run, the same results.
   const fs::path replayed = dir / "replayed";
