@@ -29,6 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using evoloop::testing::BinDir;
+using evoloop::testing::LinesIn;
 using evoloop::testing::Process;
 using std::chrono::milliseconds;
 
@@ -84,13 +85,6 @@ std::string Read(const fs::path& file) {
 std::string IniBody(const fs::path& file) {
   const std::string text = Read(file);
   return text.substr(std::min(text.size(), text.find('\n') + 1));
-}
-
-size_t LinesIn(const fs::path& path) {
-  std::ifstream in(path);
-  size_t n = 0;
-  for (std::string line; std::getline(in, line);) n += !line.empty();
-  return n;
 }
 
 std::vector<std::string> GaArgs(const fs::path& out) {

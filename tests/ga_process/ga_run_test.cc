@@ -20,6 +20,7 @@ namespace evoloop {
 namespace {
 
 namespace fs = std::filesystem;
+using evoloop::testing::LinesIn;
 using evoloop::testing::Process;
 using std::chrono::milliseconds;
 
@@ -41,13 +42,6 @@ std::map<std::string, Outcome> ByEvaluation(const std::vector<ga::EvaluationReco
         << r.evaluation_id << " logged twice";
   }
   return out;
-}
-
-size_t LinesIn(const fs::path& path) {
-  std::ifstream in(path);
-  size_t n = 0;
-  for (std::string line; std::getline(in, line);) n += !line.empty();
-  return n;
 }
 
 std::vector<std::string> GaArgs(const fs::path& out) {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -37,6 +38,14 @@ class TempDir {
  private:
   fs::path path_;
 };
+
+// The non-empty lines of a text file (0 when it does not exist yet).
+inline size_t LinesIn(const fs::path& path) {
+  std::ifstream in(path);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
 
 // spdlog's default logger writes warnings to a string while this lives.
 class CapturedWarnings {
