@@ -3,8 +3,9 @@
 # pair (10.77.0.1 robot, 10.77.0.2 workstation; addresses that exist only inside them). The
 # robot side (base, camera, SLAM in lockstep) runs on one, evoloop-ga on the other, UDP only.
 #   1. a clean link: the reference run;
-#   2. a busy Wi-Fi: 20 % packet loss each way (and 100 ms +- 20 ms latency where the kernel has
-#      netem), and the link cut for 6 s in the middle of the run;
+#   2. a busy Wi-Fi: 20 % packet loss and 100 ms +- 20 ms latency each way (netem where the
+#      kernel has it, else nftables drops and evoloop-netdelay), and the link cut for 6 s in the
+#      middle of the run;
 #   3. kill -9 of the SLAM during an episode: the base stops, the SLAM is started again and
 #      the evaluation is retried.
 # Each run must complete with the same evaluations as the reference: none lost, none twice.
@@ -70,8 +71,11 @@ fitness: {kind: precision_aware}
 evaluation: {timeout_s: 60, max_attempts: 5}
 EOF
 evolve() {  # evolve NAME: a GA run from the workstation, UDP only (the link, not shared memory)
+  local start=$SECONDS rc=0
   "${on_station[@]}" "$bin/evoloop-ga" evolve --out "$tmp/$1" --config "$tmp/ga.yaml" --transport udp \
-    --wait-for-robots 60 --log-level warn
+    --wait-for-robots 60 --log-level warn || rc=$?
+  echo "ga_two_hosts:    $1 run: $((SECONDS - start)) s (information, never asserted)"
+  return "$rc"
 }
 # "evaluation_id fitness loop_closures" per evaluation, sorted, to compare runs.
 outcomes() {
@@ -88,19 +92,25 @@ echo "ga_two_hosts: 1. reference run over a clean link"
 evolve clean || fail "the clean run failed"
 [ "$(logged clean)" -eq 6 ] || fail "clean run: $(logged clean) evaluations logged, want 6"
 
-echo "ga_two_hosts: 2. 20 % loss each way, the link cut for 6 s mid-run"
+echo "ga_two_hosts: 2. 20 % loss and 100 ms latency each way, the link cut for 6 s mid-run"
 if "${on_station[@]}" tc qdisc add dev vs root netem delay 100ms 20ms loss 20% 2>/dev/null &&
    "${on_robot[@]}" tc qdisc add dev vr root netem delay 100ms 20ms loss 20% 2>/dev/null; then
   echo "ga_two_hosts:    netem: 100 ms +- 20 ms latency and 20 % loss"
 else
-  # This kernel has no sch_netem: drop 20 % of the packets arriving over the link with nftables.
-  for side in "$robot vr" "$station vs"; do
+  # This kernel has no sch_netem: drop 20 % of the packets arriving over the link with nftables,
+  # and hold those leaving over it for 100 +- 20 ms in evoloop-netdelay (an NFQUEUE reader; the
+  # iptables target, as this kernel's nftables has no queue statement).
+  for side in "$robot vr 1" "$station vs 2"; do
     set -- $side
     ip netns exec "$1" nft add table inet wifi
     ip netns exec "$1" nft add chain inet wifi in '{ type filter hook input priority 0; }'
     ip netns exec "$1" nft add rule inet wifi in iifname "$2" numgen random mod 100 '<' 20 drop
+    ip netns exec "$1" iptables-nft -t mangle -A POSTROUTING -o "$2" -j NFQUEUE --queue-num 7 \
+      --queue-bypass
+    ip netns exec "$1" "$bin/evoloop-netdelay" --queue 7 --delay-ms 100 --jitter-ms 20 --seed "$3" &
+    pids+=($!)
   done
-  echo "ga_two_hosts:    no netem in this kernel: 20 % loss with nftables, no added latency"
+  echo "ga_two_hosts:    no netem in this kernel: 20 % loss (nftables), 100 ms +- 20 ms (evoloop-netdelay)"
 fi
 evolve lossy & ga_pid=$!
 pids+=($ga_pid)
