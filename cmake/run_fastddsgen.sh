@@ -5,7 +5,12 @@
 set -u
 log=$1
 shift
-"$@" >"$log" 2>&1
+# fastddsgen preprocesses each IDL into java.io.tmpdir/NAME.idl.cc: two builds of the same IDL at
+# once on one machine (two build folders) overwrite each other's file there, and one of them gets
+# empty generated headers. A private temporary folder per run.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+JAVA_TOOL_OPTIONS="-Djava.io.tmpdir=$tmp${JAVA_TOOL_OPTIONS:+ $JAVA_TOOL_OPTIONS}" "$@" >"$log" 2>&1
 rc=$?
 if [ "$rc" -ne 0 ]; then
   msg=$(sed 's/\x1b\[[0-9;]*m//g' "$log" | grep -m1 -iE 'error|cannot' || true)
