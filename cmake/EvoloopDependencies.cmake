@@ -13,6 +13,7 @@ find_package(yaml-cpp 0.7 REQUIRED)           # libyaml-cpp-dev
 find_package(nlohmann_json 3 REQUIRED)        # nlohmann-json3-dev
 find_package(spdlog 1.10 REQUIRED)            # libspdlog-dev
 find_package(SQLite3 REQUIRED)                # libsqlite3-dev
+find_package(OpenSSL 3 REQUIRED)              # libssl-dev: checks DDS-Security files
 find_package(Threads REQUIRED)
 
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen)  # fastddsgen (Java)

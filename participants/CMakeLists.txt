@@ -4,11 +4,12 @@ add_library(evoloop_dds STATIC
   common/options.cc
   common/participant.cc
   common/qos.cc
+  common/security.cc
   common/shutdown.cc)
 target_include_directories(evoloop_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(evoloop_dds
   PUBLIC evoloop_msgs_fastdds fastrtps fastcdr spdlog::spdlog Threads::Threads
-  PRIVATE CLI11::CLI11 evoloop_warnings)
+  PRIVATE CLI11::CLI11 OpenSSL::Crypto evoloop_warnings)
 
 # The same, in C, for the Cyclone DDS participants.
 add_library(evoloop_cyclone STATIC common_cyclone/cyclone_util.c)

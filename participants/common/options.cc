@@ -47,6 +47,12 @@ void AddDdsFlags(CLI::App& app, DdsFlags& flags) {
                "UDP on 127.0.0.1 only (also ROS_LOCALHOST_ONLY=1)");
   app.add_option("--namespace", flags.topic_namespace,
                  "robot-local topics under rt/NAMESPACE/ (several robots on one domain)");
+  app.add_option("--secure", flags.secure_dir,
+                 "DDS-Security with the certificates launch_scripts/make-certs made in DIR: "
+                 "authenticated, access-controlled and encrypted (docs/security.md)");
+  app.add_option("--secure-role", flags.secure_role,
+                 "with --secure: the role whose certificate to use (default: this program's)")
+      ->needs("--secure");
 }
 
 ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::string& name) {
@@ -78,6 +84,22 @@ ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::s
                 "' is not a ROS 2 name (letters, digits, _ and /, starting with a letter)");
   }
   options.topic_namespace = flags.topic_namespace;
+  if (!flags.secure_dir.empty()) {
+    options.security.dir = flags.secure_dir;
+    options.security.role = flags.secure_role;
+    const std::string prefix = "evoloop-";
+    if (options.security.role.empty()) {
+      options.security.role =
+          name.compare(0, prefix.size(), prefix) == 0 ? name.substr(prefix.size()) : name;
+    }
+    const std::regex valid_role("[a-z][a-z0-9_-]*");
+    if (!std::regex_match(options.security.role, valid_role)) {
+      throw Error("security role '" + options.security.role +
+                  "' is not a role name (lower-case letters, digits, _ and -)");
+    }
+  } else if (!flags.secure_role.empty()) {
+    throw Error("--secure-role needs --secure DIR");
+  }
   return options;
 }
 

@@ -14,6 +14,13 @@ enum class Transport {
   kUdpOnly,
 };
 
+// DDS-Security (docs/security.md): authentication, access control and encryption with the
+// files launch_scripts/make-certs writes. Off when dir is empty.
+struct SecurityOptions {
+  std::string dir;   // the make-certs output: ca.cert.pem, governance.p7s, one folder per role
+  std::string role;  // whose identity and permissions: dir/role/
+};
+
 // How a participant joins DDS; filled from the command line and the environment.
 struct ParticipantOptions {
   std::string name;          // participant name shown by discovery tools
@@ -24,6 +31,7 @@ struct ParticipantOptions {
   // Robot-local topics go under rt/<namespace>/... (as a ROS 2 node namespace), so that
   // several robots share one domain; the fleet-wide evaluation topics stay where they are.
   std::string topic_namespace;
+  SecurityOptions security;
 };
 
 // Command-line values before they are resolved against the environment.
@@ -33,13 +41,17 @@ struct DdsFlags {
   std::string transport = "shm";
   bool localhost_only = false;
   std::string topic_namespace;
+  std::string secure_dir;
+  std::string secure_role;  // empty: the program's own role
 };
 
-// Adds --domain, --profile, --transport, --localhost and --namespace to an application.
+// Adds --domain, --profile, --transport, --localhost, --namespace, --secure and --secure-role to
+// an application.
 void AddDdsFlags(CLI::App& app, DdsFlags& flags);
 
 // Applies ROS_DOMAIN_ID, FASTRTPS_DEFAULT_PROFILES_FILE and ROS_LOCALHOST_ONLY where a flag was
-// not given, and checks the result. Throws dds::Error with a one-line message.
+// not given, and checks the result. With --secure, the role defaults to name without its
+// "evoloop-" prefix (evoloop-base: base). Throws dds::Error with a one-line message.
 ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::string& name);
 
 // The DDS name of topic for a participant in namespace ns: "rt/camera/rgb/image_raw" becomes

@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "participants/common/errors.h"
+#include "participants/common/security.h"
 
 namespace evoloop::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -54,7 +55,20 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     SetBuiltinTransports(options, qos);
   }
   qos.name(options.name);
+  const bool secure = !options.security.dir.empty();
+  if (secure) {
+    const SecurityFiles files = SecurityFilesFor(options.security);
+    CheckSecurityFiles(files);
+    AddSecurityProperties(files, qos);
+  }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
+  if (participant_ == nullptr && secure) {
+    // The files are sound (checked above): what is left is their content.
+    throw Error("Fast DDS refused the DDS-Security set-up of role '" + options.security.role +
+                "' from '" + options.security.dir +
+                "': its permissions grant nothing to its certificate's subject on domain " +
+                std::to_string(options.domain_id) + ", or a document is malformed");
+  }
   if (participant_ == nullptr) {
     throw Error("cannot create a DDS participant on domain " + std::to_string(options.domain_id) +
                 " (transport set-up failed; see the Fast DDS message above)");

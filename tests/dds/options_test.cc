@@ -105,5 +105,24 @@ TEST_F(OptionsTest, NamespacePutsRobotTopicsUnderItAndLeavesFleetTopics) {
   }
 }
 
+TEST_F(OptionsTest, SecurityTakesTheProgramsRoleUnlessOneIsGiven) {
+  EXPECT_TRUE(ResolveParticipantOptions(DdsFlags{}, "evoloop-base").security.dir.empty());
+  DdsFlags flags;
+  flags.secure_dir = "certs";
+  const ParticipantOptions o = ResolveParticipantOptions(flags, "evoloop-base");
+  EXPECT_EQ(o.security.dir, "certs");
+  EXPECT_EQ(o.security.role, "base");
+  EXPECT_EQ(ResolveParticipantOptions(flags, "observer").security.role, "observer");
+  flags.secure_role = "monitor";
+  EXPECT_EQ(ResolveParticipantOptions(flags, "evoloop-base").security.role, "monitor");
+  for (const char* bad : {"../ga", "Ga", "a/b", " "}) {
+    flags.secure_role = bad;
+    EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error) << bad;
+  }
+  flags.secure_dir.clear();
+  flags.secure_role = "ga";
+  EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error) << "a role without --secure";
+}
+
 }  // namespace
 }  // namespace evoloop::dds
