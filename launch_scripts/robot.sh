@@ -17,6 +17,8 @@
 #   --params FILE       SLAM parameters (RTAB-Map ini); --slam-arg ARG passes one more argument
 #   --domain ID, --profile FILE, --localhost, --transport shm|udp   DDS settings, passed to
 #                       every participant
+#   --secure DIR        DDS-Security with the certificates launch_scripts/make-certs made in DIR
+#                       (each participant uses its role's: base, sensor, slam; docs/security.md)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
@@ -34,7 +36,7 @@ while [ $# -gt 0 ]; do
     --lockstep) lockstep=1; shift ;;
     --robot-id) robot_id=${2:?}; shift 2 ;;
     --preset|--world|--textures|--seed|--rate) sensor_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
-    --namespace|--domain|--profile|--transport) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --namespace|--domain|--profile|--transport|--secure) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --params) slam_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --slam-arg) slam_args+=("${2:?--slam-arg needs a value}"); shift 2 ;;
     --localhost) dds_args+=("$1"); shift ;;
@@ -44,6 +46,14 @@ while [ $# -gt 0 ]; do
 done
 if [ -z "$backend" ]; then
   echo "robot.sh: error: choose --sim or --backend tum:DIR|images:DIR|freenect" >&2
+  exit 2
+fi
+secure_dir=""
+for ((i = 0; i < ${#dds_args[@]}; i++)); do
+  [ "${dds_args[$i]}" = --secure ] && secure_dir=${dds_args[$((i + 1))]}
+done
+if [ -n "$secure_dir" ] && [ ! -f "$secure_dir/ca.cert.pem" ]; then
+  echo "robot.sh: error: no certificates in '$secure_dir' (make them with launch_scripts/make-certs --out DIR)" >&2
   exit 2
 fi
 "$root/launch_scripts/setup"
