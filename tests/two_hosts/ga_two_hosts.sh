@@ -8,6 +8,9 @@
 #   3. kill -9 of the SLAM during an episode: the base stops, the SLAM is started again and
 #      the evaluation is retried.
 # Each run must complete with the same evaluations as the reference: none lost, none twice.
+# With --secure: every participant with DDS-Security (launch_scripts/make-certs, each its own
+# role), the clean run only: a whole GA run authenticated and encrypted end to end.
+# usage: ga_two_hosts.sh [--secure SOURCE_DIR]
 # Needs root (CI runs as root); elsewhere it skips with a message. Run by ctest inside
 # tests/isolated.sh, so the namespaces and mounts made here vanish with the test.
 set -euo pipefail
@@ -17,6 +20,11 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 0
 fi
 tmp=$(mktemp -d)
+secure=()
+if [ "${1:-}" = --secure ]; then
+  "${2:?--secure needs the source folder}/launch_scripts/make-certs" --out "$tmp/certs" >/dev/null
+  secure=(--secure "$tmp/certs")
+fi
 robot=evoloop-robot-$$ station=evoloop-station-$$
 pids=()
 cleanup() {
@@ -51,17 +59,18 @@ on_robot=(ip netns exec "$robot")
 on_station=(ip netns exec "$station")
 start_slam() {
   "${on_robot[@]}" "$bin/evoloop-slam" --robot-id r1 --lockstep --backend sim --transport udp \
-    --log-level warn &
+    --log-level warn "${secure[@]}" &
   slam_pid=$!
   pids+=($slam_pid)
 }
 # UDP on the robot too: a peer killed with SIGKILL can leave a Fast DDS 2.9 shared-memory port
 # locked and wedge the camera's writes to it (seen once here: the restarted SLAM never got a
 # frame); over UDP a dead peer is only a peer that stops answering.
-"${on_robot[@]}" "$bin/evoloop-base" --robot-id r1 --time sim --transport udp --log-level warn &
+"${on_robot[@]}" "$bin/evoloop-base" --robot-id r1 --time sim --transport udp --log-level warn \
+  "${secure[@]}" &
 pids+=($!)
 "${on_robot[@]}" "$bin/evoloop-sensor" --backend sim --time lockstep --rate 1 --preset lab \
-  --seed 7 --transport udp --log-level warn & pids+=($!)
+  --seed 7 --transport udp --log-level warn "${secure[@]}" & pids+=($!)
 start_slam
 
 cat >"$tmp/ga.yaml" <<'EOF'
@@ -71,7 +80,7 @@ evaluation: {timeout_s: 60, max_attempts: 5}
 EOF
 evolve() {  # evolve NAME: a GA run from the workstation, UDP only (the link, not shared memory)
   "${on_station[@]}" "$bin/evoloop-ga" evolve --out "$tmp/$1" --config "$tmp/ga.yaml" --transport udp \
-    --wait-for-robots 60 --log-level warn
+    --wait-for-robots 60 --log-level warn "${secure[@]}"
 }
 # "evaluation_id fitness loop_closures" per evaluation, sorted, to compare runs.
 outcomes() {
@@ -87,6 +96,10 @@ wait_logged() {  # wait_logged NAME N: until N evaluations are logged
 echo "ga_two_hosts: 1. reference run over a clean link"
 evolve clean || fail "the clean run failed"
 [ "$(logged clean)" -eq 6 ] || fail "clean run: $(logged clean) evaluations logged, want 6"
+if [ ${#secure[@]} -gt 0 ]; then
+  echo "ga_two_hosts: a secure GA run gave its 6 evaluations"
+  exit 0
+fi
 
 echo "ga_two_hosts: 2. 20 % loss each way, the link cut for 6 s mid-run"
 if "${on_station[@]}" tc qdisc add dev vs root netem delay 100ms 20ms loss 20% 2>/dev/null &&
