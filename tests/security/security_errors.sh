@@ -23,6 +23,9 @@ fi
 # A lost permissions signature is made again, the rest kept.
 rm "$tmp/certs/base/permissions.p7s"
 expect 0 "made in .*: base permissions$" "$make" --out "$tmp/certs"
+# A set copied without the CA key (as on a robot): no new CA behind the user's back.
+cp -r "$tmp/certs" "$tmp/copied" && rm -r "$tmp/copied/private"
+expect 1 "has a CA certificate but not its key" "$make" --out "$tmp/copied"
 expect 2 "unknown option '--bogus'" "$make" --bogus
 expect 1 "not a positive number" "$make" --out "$tmp/x" --days 0
 
