@@ -64,7 +64,9 @@ RawWriter::RawWriter(dds::Participant& participant, const std::string& topic,
     : participant_(participant), topic_(topic) {
   fdds::Topic* t = participant.GetTopic(topic, fdds::TypeSupport(new RawType(type)));
   writer_ = participant.publisher()->create_datawriter(t, qos);
-  if (writer_ == nullptr) throw dds::Error("cannot create a writer on '" + topic + "'");
+  if (writer_ == nullptr)
+    throw dds::Error("cannot create a writer on '" + topic + "'" +
+                     participant.EndpointRefusalHint());
 }
 
 RawWriter::~RawWriter() { participant_.publisher()->delete_datawriter(writer_); }
@@ -87,7 +89,9 @@ RawReader::RawReader(dds::Participant& participant, const std::string& topic,
   fdds::Topic* t = participant.GetTopic(topic, fdds::TypeSupport(new RawType(type)));
   reader_ = participant.subscriber()->create_datareader(t, qos, &listener_,
                                                         fdds::StatusMask::data_available());
-  if (reader_ == nullptr) throw dds::Error("cannot create a reader on '" + topic + "'");
+  if (reader_ == nullptr)
+    throw dds::Error("cannot create a reader on '" + topic + "'" +
+                     participant.EndpointRefusalHint());
 }
 
 RawReader::~RawReader() {

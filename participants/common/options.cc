@@ -49,9 +49,11 @@ void AddDdsFlags(CLI::App& app, DdsFlags& flags) {
                  "robot-local topics under rt/NAMESPACE/ (several robots on one domain)");
   app.add_option("--secure", flags.secure_dir,
                  "DDS-Security with the certificates launch_scripts/make-certs made in DIR: "
-                 "authenticated, access-controlled and encrypted (docs/security.md)");
+                 "authenticated, access-controlled and encrypted (docs/security.md)")
+      ->type_name("DIR");
   app.add_option("--secure-role", flags.secure_role,
                  "with --secure: the role whose certificate to use (default: this program's)")
+      ->type_name("ROLE")
       ->needs("--secure");
 }
 

@@ -87,6 +87,12 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+std::string Participant::EndpointRefusalHint() const {
+  if (options_.security.dir.empty()) return "";
+  return " (with --secure: the permissions of role '" + options_.security.role +
+         "' may not allow it, see docs/security.md)";
+}
+
 fdds::Topic* Participant::GetTopic(const std::string& local_name, fdds::TypeSupport type) {
   const std::string name = NamespacedTopic(options_.topic_namespace, local_name);
   std::lock_guard<std::mutex> lock(topics_mutex_);

@@ -35,6 +35,9 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const ParticipantOptions& options() const { return options_; }
+  // Appended to "cannot create a writer/reader" errors: with DDS-Security the usual reason is
+  // the role's permissions. Empty without security.
+  std::string EndpointRefusalHint() const;
 
  private:
   ParticipantOptions options_;

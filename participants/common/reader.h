@@ -65,7 +65,9 @@ class Reader {
     auto mask = eprosima::fastdds::dds::StatusMask::liveliness_changed();
     if (listener_.callbacks.on_sample) mask << eprosima::fastdds::dds::StatusMask::data_available();
     reader_ = participant.subscriber()->create_datareader(topic, qos, &listener_, mask);
-    if (reader_ == nullptr) throw Error("cannot create a reader on '" + topic_name + "'");
+    if (reader_ == nullptr)
+      throw Error("cannot create a reader on '" + topic_name + "'" +
+                  participant.EndpointRefusalHint());
   }
 
   ~Reader() {

@@ -29,7 +29,9 @@ class Writer {
     auto* topic =
         participant.GetTopic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     writer_ = participant.publisher()->create_datawriter(topic, qos);
-    if (writer_ == nullptr) throw Error("cannot create a writer on '" + topic_name + "'");
+    if (writer_ == nullptr)
+      throw Error("cannot create a writer on '" + topic_name + "'" +
+                  participant.EndpointRefusalHint());
   }
 
   ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
