@@ -94,6 +94,11 @@ ParticipantOptions ResolveParticipantOptions(const DdsFlags& flags, const std::s
       options.security.role =
           name.compare(0, prefix.size(), prefix) == 0 ? name.substr(prefix.size()) : name;
     }
+    if (options.domain_id > kMaxSecureDomainId) {
+      throw Error("domain id " + std::to_string(options.domain_id) +
+                  " is outside the domains the DDS-Security documents cover (0.." +
+                  std::to_string(kMaxSecureDomainId) + ")");
+    }
     const std::regex valid_role("[a-z][a-z0-9_-]*");
     if (!std::regex_match(options.security.role, valid_role)) {
       throw Error("security role '" + options.security.role +

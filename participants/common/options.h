@@ -61,6 +61,9 @@ std::string NamespacedTopic(const std::string& ns, const std::string& topic);
 
 // The largest domain id whose ports fit in 16 bits with Fast DDS's default port mapping.
 constexpr int kMaxDomainId = 232;
+// The largest domain id the DDS-Security documents of launch_scripts/make-certs cover (Cyclone
+// DDS 0.10 refuses documents that name a larger one).
+constexpr int kMaxSecureDomainId = 230;
 
 }  // namespace evoloop::dds
 

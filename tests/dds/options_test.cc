@@ -119,6 +119,11 @@ TEST_F(OptionsTest, SecurityTakesTheProgramsRoleUnlessOneIsGiven) {
     flags.secure_role = bad;
     EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error) << bad;
   }
+  flags.secure_role.clear();
+  flags.domain_id = kMaxSecureDomainId + 1;
+  EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error) << "no secure domain";
+  flags.domain_id = kMaxSecureDomainId;
+  EXPECT_EQ(ResolveParticipantOptions(flags, "p").domain_id, kMaxSecureDomainId);
   flags.secure_dir.clear();
   flags.secure_role = "ga";
   EXPECT_THROW(ResolveParticipantOptions(flags, "p"), Error) << "a role without --secure";

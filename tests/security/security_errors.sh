@@ -47,6 +47,7 @@ expect 1 "nobody/cert.pem' does not exist" "${base[@]}" --secure "$tmp/certs" --
 expect 1 "not a role name" "${base[@]}" --secure "$tmp/certs" --secure-role ../base
 expect 2 "requires --secure\|needs --secure" "${base[@]}" --secure-role base
 expect 1 "is not a PEM certificate" "${base[@]}" --secure "$d"
+expect 1 "outside the domains the DDS-Security documents cover" "${base[@]}" --secure "$tmp/certs" --domain 231
 expect 1 "is not valid with CA .*unable to get local issuer certificate" "${base[@]}" --secure "$e"
 expect 1 "does not belong to certificate" "${base[@]}" --secure "$f"
 expect 1 "permissions.p7s' is not an S/MIME document signed by this set's CA" "${base[@]}" --secure "$g"
