@@ -23,6 +23,8 @@
 #   --params FILE       SLAM parameters (RTAB-Map ini); --slam-arg ARG passes one more argument
 #   --domain ID, --profile FILE, --localhost, --transport shm|udp   DDS settings, passed to
 #                       every participant
+#   --secure DIR        DDS-Security with the certificates launch_scripts/make-certs made in DIR
+#                       (each participant uses its role's: base, sensor, slam; docs/security.md)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
@@ -49,7 +51,7 @@ while [ $# -gt 0 ]; do
     --robot-id) robot_id=${2:?}; shift 2 ;;
     --preset|--world|--textures|--seed|--rate) sensor_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --namespace) namespace=${2:?--namespace needs a value}; ns_args=(--namespace "$2"); shift 2 ;;
-    --domain|--profile|--transport) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
+    --domain|--profile|--transport|--secure) dds_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --params) slam_args+=("$1" "${2:?$1 needs a value}"); shift 2 ;;
     --slam-arg) slam_args+=("${2:?--slam-arg needs a value}"); shift 2 ;;
     --localhost) dds_args+=("$1"); shift ;;
@@ -75,6 +77,14 @@ if [ -z "$backend" ]; then
 fi
 if [ ${#serve_args[@]} -gt 0 ] && [ -z "$replay" ]; then
   echo "robot.sh: error: --episode and --recorded-namespace go with --replay" >&2
+  exit 2
+fi
+secure_dir=""
+for ((i = 0; i < ${#dds_args[@]}; i++)); do
+  [ "${dds_args[$i]}" = --secure ] && secure_dir=${dds_args[$((i + 1))]}
+done
+if [ -n "$secure_dir" ] && [ ! -f "$secure_dir/ca.cert.pem" ]; then
+  echo "robot.sh: error: no certificates in '$secure_dir' (make them with launch_scripts/make-certs --out DIR)" >&2
   exit 2
 fi
 "$root/launch_scripts/setup"

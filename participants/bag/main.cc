@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (serve->parsed()) {
-      const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-bag");
+      // Its own name, so that with --secure it takes the replay role (the base's statuses).
+      const auto dds_options = evoloop::dds::ResolveParticipantOptions(dds_flags, "evoloop-replay");
       evoloop::bag::EpisodeServer server(serve_options, dds_options);
       server.Run(shutdown);
       return 0;
