@@ -1,8 +1,10 @@
-// One Bayes-filter update (transition matrix built in full from the graph, prior, posterior)
-// for working memories of 250 to 2000 places on a chain, with RTAB-Map's 10 STM nodes after it.
+// One Bayes-filter update (transition matrix from the graph, prior, posterior) for working
+// memories of 250 to 2000 places on a chain, with RTAB-Map's 10 STM nodes after it; round a
+// loop; and on a drive that grows by a node per update, as in the pipeline.
 // Run: build/bin/evoloop_bayes_bench
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <map>
 
 #include "slam/bayes_filter.h"
@@ -68,6 +70,47 @@ BENCHMARK(BM_PosteriorUpdateRoundALoop)
     ->Arg(180)
     ->Arg(500)
     ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
+
+// The pipeline bench's drive (bench/slam_pipeline_bench.cc): laps of 157 nodes turning 0.45 rad
+// a node, so the view repeats every 14 nodes and every lap; about every fifth node closes a loop
+// one turn or one to three laps back. Each iteration is a frame: a new node in STM closing a
+// loop now and then, the oldest STM node into WM (timed: the update only). Loop closures chain
+// the laps at margin 0, so a place's 16 margins reach a large part of WM.
+void AddDriveNode(NodeGraph* graph, int id) {
+  graph->AddNode(id, /*in_stm=*/true);
+  if (id > 1) graph->AddLink(id - 1, id, GraphLinkType::kNeighbor);
+  constexpr int kBack[] = {14, 154, 308, 462};
+  const int back = kBack[(id / 10) % 4];
+  if ((static_cast<uint32_t>(id) * 2654435761u) % 5 == 0 && id - back > 0) {
+    graph->AddLink(id - back, id, GraphLinkType::kLoopClosure);
+  }
+  if (id > kStmSize) graph->SetInStm(id - kStmSize, false);
+}
+
+void BM_PosteriorUpdateDrive(benchmark::State& state) {
+  NodeGraph graph;
+  int id = 0;
+  while (id < state.range(0) + kStmSize) AddDriveNode(&graph, ++id);
+  BayesFilter filter;
+  filter.Update(Likelihood(graph), graph);
+  size_t entries = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    AddDriveNode(&graph, ++id);
+    const std::map<int, double> likelihood = Likelihood(graph);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(filter.Update(likelihood, graph));
+    entries = filter.transition().region_entries();
+  }
+  state.counters["region_entries"] = static_cast<double>(entries);
+}
+BENCHMARK(BM_PosteriorUpdateDrive)
+    ->Arg(250)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(2000)
+    ->Iterations(200)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -7,7 +7,8 @@
 //   taskset -c 0 build/bin/evoloop_slam_pipeline_bench            # 250..2000, a few minutes
 //   taskset -c 0 build/bin/evoloop_slam_pipeline_bench --quick    # 250 and 500 only
 //   options: --quick (or EVOLOOP_BENCH_QUICK=1), --wm_sizes=250,500,1000,
-//            --frames_per_size=50, --preset=lab|easy|hard, --seed=1; plus Google Benchmark's.
+//            --frames_per_size=50, --preset=lab|easy|hard, --seed=1, --trace=FILE (each
+//            processed frame's results, no times: compare two builds); plus Google Benchmark's.
 //
 // One detector is fed the frames of one drive: the robot goes slowly round the room (a lap of
 // 157 frames, each lap on a slightly different ellipse) while turning 0.45 rad per frame, so
@@ -62,6 +63,7 @@ struct BenchOptions {
   int frames_per_size = 50;
   std::string preset = "lab";
   uint64_t seed = 1;
+  std::string trace;  // --trace=FILE: one line of results per processed frame
 };
 
 BenchOptions& Options() {
@@ -158,6 +160,10 @@ class Drive {
                                                  {"Rtabmap/DetectionRate", "1"}});
   }
 
+  ~Drive() {
+    if (trace_ != nullptr) std::fclose(trace_);
+  }
+
   size_t wm_size() const { return detector_.memory().wm_size(); }
   size_t processed() const { return next_; }
   int loop_closures() const { return detector_.loop_closures(); }
@@ -184,6 +190,7 @@ class Drive {
     t.loop_closure = r.loop_closure_id != 0;
     t.words = r.words;
     t.dictionary = r.dictionary_size;
+    Trace(next_ - 1, r);
     return t;
   }
 
@@ -192,6 +199,19 @@ class Drive {
     camera::RgbdFrame frame;
     Eigen::Isometry3d odometry;
   };
+
+  // Results only, never times: two builds must write the same file when they agree.
+  void Trace(size_t index, const slam::FrameResult& r) {
+    if (Options().trace.empty()) return;
+    if (trace_ == nullptr) trace_ = std::fopen(Options().trace.c_str(), "w");
+    if (trace_ == nullptr) return;
+    std::fprintf(trace_,
+                 "%zu ref %d lc %d best %d h %.17g acc %d rej %s in %d/%d wm %zu dict %zu\n", index,
+                 r.ref_id, r.loop_closure_id, r.highest_hypothesis_id, r.hypothesis_value,
+                 r.hypothesis_accepted ? 1 : 0, slam::RejectionName(r.rejection), r.inliers,
+                 r.visual_matches, r.wm_size, r.dictionary_size);
+    std::fflush(trace_);
+  }
 
   void RenderNext() {
     const int64_t k = static_cast<int64_t>(frames_.size());
@@ -208,6 +228,7 @@ class Drive {
   slam::LoopClosureDetector detector_;
   std::vector<Frame> frames_;
   size_t next_ = 0;
+  FILE* trace_ = nullptr;
 };
 
 Drive& TheDrive() {
@@ -356,6 +377,8 @@ bool ParseOwnFlags(int* argc, char** argv) {
       o.frames_per_size = std::max(1, std::atoi(v->c_str()));
     } else if (auto v = value("--preset")) {
       o.preset = *v;
+    } else if (auto v = value("--trace")) {
+      o.trace = *v;
     } else if (auto v = value("--seed")) {
       o.seed = std::strtoull(v->c_str(), nullptr, 10);
     } else {

@@ -20,48 +20,80 @@ BayesFilter::BayesFilter(const BayesFilterOptions& options)
 
 const std::map<int, double>& BayesFilter::Update(const std::map<int, double>& likelihood,
                                                  const NodeGraph& graph) {
-  if (likelihood.empty() || likelihood.begin()->first != kVirtualPlaceId) {
+  std::vector<int> states;
+  std::vector<double> values;
+  states.reserve(likelihood.size());
+  values.reserve(likelihood.size());
+  for (const auto& [id, value] : likelihood) {
+    states.push_back(id);
+    values.push_back(value);
+  }
+  Update(states, values, graph);
+  return posterior();
+}
+
+const std::vector<double>& BayesFilter::Update(const std::vector<int>& states,
+                                               const std::vector<double>& likelihood,
+                                               const NodeGraph& graph) {
+  if (states.empty() || states[0] != kVirtualPlaceId || likelihood.size() != states.size()) {
     throw std::invalid_argument("Bayes filter: the likelihood has no virtual place (-1)");
   }
-  ids_.clear();
-  for (const auto& [id, value] : likelihood) {
+  for (size_t k = 0; k < states.size(); ++k) {
+    const double value = likelihood[k];
     if (!(value >= 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument("Bayes filter: likelihood of " + std::to_string(id) + " is " +
-                                  std::to_string(value));
+      throw std::invalid_argument("Bayes filter: likelihood of " + std::to_string(states[k]) +
+                                  " is " + std::to_string(value));
     }
-    ids_.push_back(id);
   }
-  transition_.Build(model_, ids_, graph, &search_);
+  transition_.Build(model_, states, graph, &search_);  // throws for a state it cannot take
 
   // The previous posterior on the current states: kept, 0 for a new place, and on the very
   // first update RTAB-Map's 1 everywhere (or certainty of the virtual place).
-  previous_.assign(ids_.size(), 0.0);
-  if (posterior_.empty()) {
+  previous_.assign(states.size(), 0.0);
+  if (states_.empty()) {
     if (uniform_first_posterior_) {
-      previous_.assign(ids_.size(), 1.0);
+      previous_.assign(states.size(), 1.0);
     } else {
       previous_[0] = 1.0;
     }
   } else {
-    auto it = posterior_.begin();
-    for (size_t k = 0; k < ids_.size(); ++k) {
-      while (it != posterior_.end() && it->first < ids_[k]) ++it;
-      if (it != posterior_.end() && it->first == ids_[k]) previous_[k] = it->second;
+    size_t j = 0;
+    for (size_t k = 0; k < states.size(); ++k) {
+      while (j < states_.size() && states_[j] < states[k]) ++j;
+      if (j < states_.size() && states_[j] == states[k]) previous_[k] = values_[j];
     }
   }
   transition_.Multiply(previous_, &prior_);
 
   double sum = 0.0;
-  size_t k = 0;
-  for (const auto& [id, value] : likelihood) {
-    prior_[k] *= value;
-    sum += prior_[k++];
+  for (size_t k = 0; k < prior_.size(); ++k) {
+    prior_[k] *= likelihood[k];
+    sum += prior_[k];
   }
   if (sum != 0.0) {
     for (double& p : prior_) p /= sum;
   }
+  states_ = states;
+  values_.swap(prior_);
+  posterior_stale_ = true;
+  return values_;
+}
+
+void BayesFilter::Reset() {
+  states_.clear();
+  values_.clear();
   posterior_.clear();
-  for (k = 0; k < ids_.size(); ++k) posterior_.emplace_hint(posterior_.end(), ids_[k], prior_[k]);
+  posterior_stale_ = false;
+}
+
+const std::map<int, double>& BayesFilter::posterior() const {
+  if (posterior_stale_) {
+    posterior_.clear();
+    for (size_t k = 0; k < states_.size(); ++k) {
+      posterior_.emplace_hint(posterior_.end(), states_[k], values_[k]);
+    }
+    posterior_stale_ = false;
+  }
   return posterior_;
 }
 
@@ -79,6 +111,24 @@ int HighestHypothesisId(const std::map<int, double>& posterior) {
     if (it->second > best) {
       best = it->second;
       best_id = it->first;
+    }
+  }
+  return best_id;
+}
+
+double HypothesisValue(const std::vector<int>& states, const std::vector<double>& values) {
+  if (states.empty()) return 0.0;
+  return 1.0 - (states[0] == kVirtualPlaceId ? values[0] : 0.0);
+}
+
+int HighestHypothesisId(const std::vector<int>& states, const std::vector<double>& values) {
+  int best_id = 0;
+  double best = 0.0;
+  // From the newest down with a strict '>': ties go to the more recent place.
+  for (size_t k = states.size(); k-- > 0 && states[k] > 0;) {
+    if (values[k] > best) {
+      best = values[k];
+      best_id = states[k];
     }
   }
   return best_id;

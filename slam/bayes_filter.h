@@ -41,11 +41,17 @@ class BayesFilter {
   // does not hold as a candidate; the filter is then unchanged.
   const std::map<int, double>& Update(const std::map<int, double>& likelihood,
                                       const NodeGraph& graph);
+  // The same with the states ascending (VP first) and their likelihoods alongside; returns
+  // the posterior alongside the states (as states() and values() do). No map is built.
+  const std::vector<double>& Update(const std::vector<int>& states,
+                                    const std::vector<double>& likelihood, const NodeGraph& graph);
 
   // Forgets the posterior (a new map, or a memory reset): the next update starts afresh.
-  void Reset() { posterior_.clear(); }
+  void Reset();
 
-  const std::map<int, double>& posterior() const { return posterior_; }
+  const std::map<int, double>& posterior() const;  // built on demand
+  const std::vector<int>& states() const { return states_; }
+  const std::vector<double>& values() const { return values_; }
   // The transition matrix of the last update.
   const TransitionMatrix& transition() const { return transition_; }
   const TransitionModel& model() const { return model_; }
@@ -53,10 +59,14 @@ class BayesFilter {
  private:
   TransitionModel model_;
   bool uniform_first_posterior_;
-  std::map<int, double> posterior_;
+  // The posterior over states_, kept in arrays (a map's cold nodes cost more to walk than the
+  // update); the map of the interface is made from them when asked.
+  std::vector<int> states_;
+  std::vector<double> values_;
+  mutable std::map<int, double> posterior_;
+  mutable bool posterior_stale_ = false;
   TransitionMatrix transition_;
   NeighborSearch search_;
-  std::vector<int> ids_;
   std::vector<double> previous_;
   std::vector<double> prior_;
 };
@@ -68,6 +78,10 @@ double HypothesisValue(const std::map<int, double>& posterior);
 // The place with the highest posterior (ties go to the larger, more recent id); 0 when no
 // place has a positive probability.
 int HighestHypothesisId(const std::map<int, double>& posterior);
+
+// The same over a posterior in arrays (ascending states, VP first, as BayesFilter keeps it).
+double HypothesisValue(const std::vector<int>& states, const std::vector<double>& values);
+int HighestHypothesisId(const std::vector<int>& states, const std::vector<double>& values);
 
 }  // namespace evoloop::slam
 

@@ -33,6 +33,16 @@ struct DescriptorIndexOptions {
   // 0 = none. Measured in docs/benchmarks.md: 3 to 6 times faster quantisation on real ORB
   // words, the same loop closures on the reference sequences.
   size_t max_probe_bucket = 64;
+  // Hashed candidates one search may score (each once); 0 = no bound, the exhaustive search
+  // of 16-bit substrings (the index before 2026-12-13, exact over its candidates). With a
+  // bound the index also hashes 64- and 32-bit substrings, scans the smallest lists first and
+  // stops once no unseen descriptor can change the answer (pigeonhole: a descriptor within d
+  // bits shares one of any d + 1 substrings of a level with d < its substring count). Real
+  // ORB words crowd round a few patterns, where 16-bit lists hold tens of thousands of near
+  // misses; the longer substrings single out the few true neighbours. docs/benchmarks.md
+  // gives the effect: 99.8 % of ratio-test outcomes equal brute force at 430k words, like the
+  // exhaustive search, in a tenth of the time.
+  size_t max_candidates = 2048;
 };
 
 struct Neighbor {
@@ -59,19 +69,45 @@ class DescriptorIndex {
   size_t size() const { return slot_of_.size(); }
   const DescriptorIndexOptions& options() const { return options_; }
 
-  // The two stored descriptors nearest to `query` by Hamming distance, ties to the lower id.
+  // The two stored descriptors nearest to `query` by Hamming distance, ties to the lower id
+  // (with max_candidates, the nearest among those scored; exact when they are within d bits
+  // of the query and a level certifies d, see DescriptorIndexOptions).
   NearestTwo Search(const Descriptor& query) const;
-  // The same for many queries (reuses its buffers).
+  // The same for many queries.
   std::vector<NearestTwo> Search(const std::vector<Descriptor>& queries) const;
+  // The two nearest among the stored descriptors and `seeds` (neighbours found elsewhere, ids
+  // not stored here), for the ratio test nearest <= ratio * second (ratio > 0): a bounded
+  // search may stop as soon as no unseen descriptor can change the test's outcome or the
+  // nearest id, so the second may be farther than the true second. ratio <= 0: as Search.
+  NearestTwo Search(const Descriptor& query, const NearestTwo& seeds, float ratio) const;
 
  private:
   using Code = std::array<uint64_t, 4>;
   static constexpr int kTables = 16;  // 16 substrings of 16 bits
   static constexpr size_t kBuckets = size_t{1} << 16;
 
+  // The bounded search's tables over a range of slots: 4 tables of 64-bit substrings, 8 of
+  // 32-bit and 16 of 16-bit ones (kLevelTables), each bucket by bucket (offsets, then slots).
+  static constexpr int kSegmentTables = 28;
+  struct Segment {
+    uint32_t begin = 0;
+    uint32_t end = 0;
+    int bits = 0;                                // log2 of the buckets per table (16-bit: <= 16)
+    std::array<size_t, kSegmentTables> first{};  // where each table's offsets start
+    std::vector<uint32_t> offsets;               // per table: buckets + 1
+    std::vector<uint32_t> entries;               // per table: end - begin slots
+  };
+
   void Rebuild();
   void Compact();
-  NearestTwo Search(const Descriptor& query, std::vector<uint32_t>* candidates) const;
+  void BuildSegment(uint32_t begin, uint32_t end, Segment* segment) const;
+  void IndexTail();
+  NearestTwo SearchExhaustive(const Code& query, const NearestTwo& seeds,
+                              std::vector<uint32_t>* candidates) const;
+  NearestTwo SearchBounded(const Code& query, const NearestTwo& seeds, float ratio) const;
+  bool bounded() const {
+    return options_.strategy == SearchStrategy::kMultiIndexHashing && options_.max_candidates > 0;
+  }
 
   DescriptorIndexOptions options_;
   std::vector<Code> codes_;     // by slot
@@ -81,9 +117,14 @@ class DescriptorIndex {
   size_t dead_ = 0;              // removed slots not compacted yet
   size_t built_ = 0;             // slots [0, built_) are in the hash tables
   std::vector<uint16_t> masks_;  // probe masks: every 16-bit value with <= probe_radius bits
-  // Per table: bucket start offsets (kBuckets + 1) and the slots, bucket by bucket.
+  // Exhaustive search (max_candidates 0): per table bucket start offsets (kBuckets + 1) and the
+  // slots, bucket by bucket.
   std::vector<uint32_t> offsets_;
   std::vector<uint32_t> entries_;
+  // Bounded search: the slots up to a full build, and those added since (rebuilt alone, so that
+  // a build costs what was added rather than the whole index).
+  Segment base_;
+  Segment recent_;
 };
 
 }  // namespace evoloop::slam

@@ -40,6 +40,28 @@ ScoreStatistics ComputeScoreStatistics(const std::map<int, double>& raw_scores) 
   return stats;
 }
 
+ScoreStatistics ComputeScoreStatistics(const std::vector<double>& raw_scores) {
+  // As the map version, in the same (ascending id) order.
+  ScoreStatistics stats;
+  double sum = 0.0;
+  for (double score : raw_scores) {
+    if (score > stats.max) stats.max = score;
+    if (score > 0.0) {
+      sum += score;
+      ++stats.positive_count;
+    }
+  }
+  if (stats.positive_count == 0) return stats;
+  stats.mean = sum / stats.positive_count;
+  if (stats.positive_count < 2) return stats;
+  double squares = 0.0;
+  for (double score : raw_scores) {
+    if (score > 0.0) squares += (score - stats.mean) * (score - stats.mean);
+  }
+  stats.stddev = std::sqrt(squares / (stats.positive_count - 1));
+  return stats;
+}
+
 double AdjustedPlaceLikelihood(double raw_score, const ScoreStatistics& stats,
                                VirtualPlaceLikelihoodMode mode) {
   if (!(raw_score > stats.mean + stats.stddev)) return 1.0;
@@ -74,6 +96,16 @@ std::map<int, double> AdjustLikelihood(const std::map<int, double>& raw_scores,
     likelihood.emplace_hint(likelihood.end(), id, AdjustedPlaceLikelihood(score, stats, mode));
   }
   return likelihood;
+}
+
+double AdjustLikelihood(const std::vector<double>& raw_scores, VirtualPlaceLikelihoodMode mode,
+                        std::vector<double>* likelihood) {
+  const ScoreStatistics stats = ComputeScoreStatistics(raw_scores);
+  likelihood->resize(raw_scores.size());
+  for (size_t k = 0; k < raw_scores.size(); ++k) {
+    (*likelihood)[k] = AdjustedPlaceLikelihood(raw_scores[k], stats, mode);
+  }
+  return VirtualPlaceLikelihood(stats, mode);
 }
 
 }  // namespace evoloop::slam

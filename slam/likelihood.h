@@ -2,6 +2,7 @@
 #define EVOLOOP_SLAM_LIKELIHOOD_H_
 
 #include <map>
+#include <vector>
 
 namespace evoloop::slam {
 
@@ -44,6 +45,12 @@ double VirtualPlaceLikelihood(const ScoreStatistics& stats, VirtualPlaceLikeliho
 // plus the virtual place. Throws std::invalid_argument for another id <= 0.
 std::map<int, double> AdjustLikelihood(const std::map<int, double>& raw_scores,
                                        VirtualPlaceLikelihoodMode mode);
+
+// The same over the raw scores of places in ascending id order (no virtual place): each
+// place's adjusted likelihood in *likelihood; returns the virtual place's.
+ScoreStatistics ComputeScoreStatistics(const std::vector<double>& raw_scores);
+double AdjustLikelihood(const std::vector<double>& raw_scores, VirtualPlaceLikelihoodMode mode,
+                        std::vector<double>* likelihood);
 
 }  // namespace evoloop::slam
 

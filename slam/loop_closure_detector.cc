@@ -234,42 +234,51 @@ void LoopClosureDetector::Detect(int node_id, FrameResult* result) {
     previous_hypothesis_ = 0.0;
     return;
   }
-  const std::set<int> candidates = memory_->Candidates();
-  if (candidates.empty()) {
+  const std::vector<int>& places = memory_->working_memory();
+  if (places.empty()) {
     result->rejection = Rejection::kNoCandidates;
     result->detail = "working memory is empty";
     previous_hypothesis_ = 0.0;
     return;
   }
+  // Arrays in id order rather than maps: the same arithmetic in the same order, without
+  // walking (or allocating) a thousand tree nodes per map.
   auto stage = Clock::now();
-  std::map<int, double> raw;
+  std::vector<double> raw(places.size(), 0.0);
   if (parameters_.kp.tf_idf_likelihood_used) {
-    std::vector<int> query;
-    for (int w : node.words) {
-      if (w > 0) query.push_back(w);
-    }
-    std::sort(query.begin(), query.end());
-    query.erase(std::unique(query.begin(), query.end()), query.end());
-    std::map<int, size_t> entries;
-    for (int id : candidates) entries[id] = memory_->Get(id).words.size();
-    for (const auto& [id, score] :
-         memory_->vocabulary().RawLikelihood(query, candidates, memory_->in_ram(), entries)) {
-      raw[id] = score;
-    }
+    std::vector<float> scores;
+    memory_->vocabulary().RawLikelihood(node.words, places, memory_->in_ram(),
+                                        memory_->working_memory_entries(), &scores);
+    for (size_t k = 0; k < places.size(); ++k) raw[k] = scores[k];
   } else {
-    for (int id : candidates) raw[id] = Similarity(node.words, memory_->Get(id).words);
+    for (size_t k = 0; k < places.size(); ++k) {
+      raw[k] = Similarity(node.words, memory_->Get(places[k]).words);
+    }
   }
-  const std::map<int, double> likelihood = AdjustLikelihood(
-      raw, VirtualPlaceLikelihoodModeFromRatio(parameters_.rtabmap.virtual_place_likelihood_ratio));
+  std::vector<int> states;
+  std::vector<double> likelihood;
+  states.reserve(places.size() + 1);
+  states.push_back(kVirtualPlaceId);
+  states.insert(states.end(), places.begin(), places.end());
+  {
+    std::vector<double> place_likelihood;
+    const double virtual_place = AdjustLikelihood(
+        raw,
+        VirtualPlaceLikelihoodModeFromRatio(parameters_.rtabmap.virtual_place_likelihood_ratio),
+        &place_likelihood);
+    likelihood.reserve(states.size());
+    likelihood.push_back(virtual_place);
+    likelihood.insert(likelihood.end(), place_likelihood.begin(), place_likelihood.end());
+  }
   result->times.likelihood_ms = MsSince(stage);
 
   stage = Clock::now();
-  const std::map<int, double>& posterior = filter_->Update(likelihood, memory_->graph());
-  const double h = HypothesisValue(posterior);
-  const int best = HighestHypothesisId(posterior);
+  const std::vector<double>& posterior = filter_->Update(states, likelihood, memory_->graph());
+  const double h = HypothesisValue(states, posterior);
+  const int best = HighestHypothesisId(states, posterior);
   result->times.posterior_ms = MsSince(stage);
-  for (const auto& [id, p] : posterior) {
-    if (id != kVirtualPlaceId) result->posterior[id] = p;
+  for (size_t k = 1; k < states.size(); ++k) {
+    result->posterior.emplace_hint(result->posterior.end(), states[k], posterior[k]);
   }
   result->hypothesis_value = h;
   result->highest_hypothesis_id = best;
@@ -282,7 +291,7 @@ void LoopClosureDetector::Detect(int node_id, FrameResult* result) {
   if (best == 0 || h < thr) {
     rejection = Rejection::kBelowThreshold;
     why << "hypothesis " << h << " < Rtabmap/LoopThr " << thr;
-  } else if (posterior.size() <= 2 && thr > 0) {
+  } else if (states.size() <= 2 && thr > 0) {
     rejection = Rejection::kLoopRatio;
     why << "single hypothesis";
   } else if (ratio > 0 && (previous_hypothesis_ == 0.0 || h < ratio * previous_hypothesis_)) {

@@ -22,7 +22,7 @@ int Memory::Add(FrameFeatures features, int64_t stamp_ns, std::optional<Eigen::I
   node.features = std::move(features);
   node.pose = pose;
   node.ground_truth = ground_truth;
-  const int previous = stm_.empty() ? (wm_.empty() ? 0 : *wm_.rbegin()) : stm_.back();
+  const int previous = stm_.empty() ? (wm_.empty() ? 0 : wm_.back()) : stm_.back();
   graph_.AddNode(node.id, /*in_stm=*/true);
   if (previous != 0) graph_.AddLink(previous, node.id, GraphLinkType::kNeighbor);
   stm_.push_back(node.id);
@@ -66,7 +66,9 @@ void Memory::UpdateStm() {
   while (static_cast<int>(stm_.size()) > options_.stm_size) {
     const int oldest = stm_.front();
     stm_.pop_front();
-    wm_.insert(oldest);
+    const auto at = std::lower_bound(wm_.begin(), wm_.end(), oldest);  // the end, in practice
+    wm_entries_.insert(wm_entries_.begin() + (at - wm_.begin()), nodes_.at(oldest).words.size());
+    wm_.insert(at, oldest);
     graph_.SetInStm(oldest, false);
   }
 }
@@ -86,7 +88,7 @@ void Memory::Remove(int id) {
   vocabulary_.RemoveNode(id);
   graph_.RemoveNode(id);
   stm_.erase(std::remove(stm_.begin(), stm_.end(), id), stm_.end());
-  wm_.erase(id);
+  EraseFromWm(id);
 }
 
 int Memory::TransferToLtm(int protected_id) {
@@ -108,12 +110,19 @@ int Memory::TransferToLtm(int protected_id) {
     if (victim == 0) break;
     vocabulary_.RemoveNode(victim);
     graph_.RemoveNode(victim);
-    wm_.erase(victim);
+    EraseFromWm(victim);
     ltm_.emplace(victim, std::move(nodes_.at(victim)));
     nodes_.erase(victim);
     ++moved;
   }
   return moved;
+}
+
+void Memory::EraseFromWm(int id) {
+  const auto at = std::lower_bound(wm_.begin(), wm_.end(), id);
+  if (at == wm_.end() || *at != id) return;
+  wm_entries_.erase(wm_entries_.begin() + (at - wm_.begin()));
+  wm_.erase(at);
 }
 
 const Node* Memory::Find(int id) const {

@@ -91,6 +91,10 @@ class Memory {
 
   // The loop-closure candidates: every WM node, ascending (spec 1, step 3; bad ones score 0).
   std::set<int> Candidates() const;
+  // The same, ascending, with each node's entry count (RTAB-Map's n_j: all its features)
+  // alongside: arrays, because walking a tree's cold nodes costs more than the likelihood.
+  const std::vector<int>& working_memory() const { return wm_; }
+  const std::vector<size_t>& working_memory_entries() const { return wm_entries_; }
   // Nodes in RAM (WM + STM), the N of tf-idf.
   size_t in_ram() const { return wm_.size() + stm_.size(); }
   size_t wm_size() const { return wm_.size(); }
@@ -101,13 +105,16 @@ class Memory {
   const std::map<int, Node>& nodes() const { return nodes_; }
 
  private:
+  void EraseFromWm(int id);
+
   MemoryOptions options_;
   Vocabulary vocabulary_;
   NodeGraph graph_;
   std::map<int, Node> nodes_;  // WM and STM
   std::map<int, Node> ltm_;    // transferred out
   std::deque<int> stm_;        // oldest first
-  std::set<int> wm_;
+  std::vector<int> wm_;        // ascending
+  std::vector<size_t> wm_entries_;
   int last_id_ = 0;
   int last_loop_closure_id_ = 0;
 };

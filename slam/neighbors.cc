@@ -1,6 +1,7 @@
 #include "slam/neighbors.h"
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -11,7 +12,51 @@ namespace {
   throw std::invalid_argument("graph: node " + std::to_string(id) + " is not in the graph");
 }
 
+constexpr size_t kLogLimit = 4096;  // changes kept; a reader further behind starts afresh
+
+uint64_t NextUid() {
+  static std::atomic<uint64_t> next{1};
+  return next++;
+}
+
 }  // namespace
+
+NodeGraph::NodeGraph() : uid_(NextUid()) {}
+
+NodeGraph::NodeGraph(const NodeGraph& other)
+    : nodes_(other.nodes_),
+      slot_of_(other.slot_of_),
+      free_slots_(other.free_slots_),
+      intermediate_count_(other.intermediate_count_),
+      uid_(NextUid()) {}
+
+NodeGraph& NodeGraph::operator=(const NodeGraph& other) {
+  if (this == &other) return *this;
+  nodes_ = other.nodes_;
+  slot_of_ = other.slot_of_;
+  free_slots_ = other.free_slots_;
+  intermediate_count_ = other.intermediate_count_;
+  uid_ = NextUid();
+  log_first_ = 0;
+  log_.clear();
+  return *this;
+}
+
+void NodeGraph::Log(const GraphChange& change) {
+  if (log_.size() >= kLogLimit) {
+    log_.erase(log_.begin(), log_.begin() + kLogLimit / 2);
+    log_first_ += kLogLimit / 2;
+  }
+  log_.push_back(change);
+}
+
+bool NodeGraph::ChangesSince(uint64_t count, const GraphChange** begin,
+                             const GraphChange** end) const {
+  if (count < log_first_ || count > change_count()) return false;
+  *begin = log_.data() + (count - log_first_);
+  *end = log_.data() + log_.size();
+  return true;
+}
 
 void NodeGraph::AddNode(int id, bool in_stm, bool intermediate) {
   if (id <= 0) throw std::invalid_argument("graph: node id " + std::to_string(id) + " <= 0");
@@ -32,11 +77,23 @@ void NodeGraph::AddNode(int id, bool in_stm, bool intermediate) {
   node.intermediate = intermediate;
   node.edges.clear();
   slot_of_.emplace(id, slot);
+  intermediate_count_ += intermediate ? 1 : 0;
+  GraphChange change;
+  change.kind = GraphChange::Kind::kNodeAdded;
+  change.a = slot;
+  Log(change);
 }
 
 void NodeGraph::RemoveNode(int id) {
   const int slot = SlotOf(id);
   if (slot < 0) Absent(id);
+  GraphChange change;
+  change.kind = GraphChange::Kind::kNodeRemoved;
+  change.a = slot;
+  change.degree = static_cast<int>(nodes_[slot].edges.size());
+  if (change.degree == 1) change.b = nodes_[slot].edges[0].slot;
+  Log(change);
+  intermediate_count_ -= nodes_[slot].intermediate ? 1 : 0;
   for (const GraphEdge& edge : nodes_[slot].edges) Unlink(nodes_[edge.slot], slot);
   nodes_[slot] = GraphNode{};
   slot_of_.erase(id);
@@ -46,7 +103,11 @@ void NodeGraph::RemoveNode(int id) {
 void NodeGraph::SetInStm(int id, bool in_stm) { Mutable(id).in_stm = in_stm; }
 
 void NodeGraph::SetIntermediate(int id, bool intermediate) {
-  Mutable(id).intermediate = intermediate;
+  GraphNode& node = Mutable(id);
+  if (node.intermediate == intermediate) return;
+  intermediate_count_ += intermediate ? 1 : -1;
+  node.intermediate = intermediate;
+  Log(GraphChange{});  // walks through the node change: start afresh
 }
 
 void NodeGraph::AddLink(int a, int b, GraphLinkType type) {
@@ -61,6 +122,17 @@ void NodeGraph::AddLink(int a, int b, GraphLinkType type) {
     return e.slot == slot_b && e.type == type;
   });
   if (present) return;
+  GraphChange change;
+  change.kind = GraphChange::Kind::kLinkAdded;
+  change.a = slot_a;
+  change.b = slot_b;
+  change.type = type;
+  if (nodes_[slot_b].edges.empty()) {
+    change.leaf = slot_b;
+  } else if (edges.empty()) {
+    change.leaf = slot_a;
+  }
+  Log(change);
   edges.push_back({slot_b, type});
   nodes_[slot_b].edges.push_back({slot_a, type});
 }
@@ -72,6 +144,7 @@ void NodeGraph::RemoveLink(int a, int b) {
   if (slot_b < 0) Absent(b);
   Unlink(nodes_[slot_a], slot_b);
   Unlink(nodes_[slot_b], slot_a);
+  Log(GraphChange{});  // distances may grow: start afresh
 }
 
 std::vector<int> NodeGraph::Ids() const {

@@ -29,12 +29,34 @@ struct GraphNode {
   std::vector<GraphEdge> edges;
 };
 
+// One change to a NodeGraph's nodes or links (not to STM flags), for readers that keep graph
+// distances up to date instead of walking the whole graph again (TransitionMatrix).
+struct GraphChange {
+  enum class Kind {
+    kNodeAdded,    // slot a, no links yet
+    kLinkAdded,    // slots a and b; `leaf`: the one that had no link before, or -1
+    kNodeRemoved,  // slot a with its links; `degree` links, the only one to slot b
+    kOther,        // anything else (a removed link, an intermediate flag): start afresh
+  };
+  Kind kind = Kind::kOther;
+  int a = -1;
+  int b = -1;
+  GraphLinkType type = GraphLinkType::kNeighbor;
+  int leaf = -1;
+  int degree = 0;
+};
+
 // The nodes in RAM (short-term and working memory) and the links between them. A node in
 // long-term memory is simply absent, and so are its links: RTAB-Map's graph walks stop at the
 // LTM boundary. Nodes live in slots, stable while the node is in the graph, so that walks index
 // arrays instead of hashing ids.
 class NodeGraph {
  public:
+  NodeGraph();
+  // A copy has its own identity: readers that followed the original start afresh on it.
+  NodeGraph(const NodeGraph& other);
+  NodeGraph& operator=(const NodeGraph& other);
+
   // Throws std::invalid_argument when id <= 0 or already present.
   void AddNode(int id, bool in_stm = false, bool intermediate = false);
   // Removes the node and every link to it (transfer to LTM, deletion). Throws when absent.
@@ -57,14 +79,27 @@ class NodeGraph {
   int slot_count() const { return static_cast<int>(nodes_.size()); }
   const GraphNode& node(int slot) const { return nodes_[slot]; }
   const GraphNode& NodeOf(int id) const;  // throws when absent
+  int intermediate_count() const { return intermediate_count_; }
+
+  // The change log: `uid` tells graphs (and copies) apart, `change_count` counts every change
+  // since construction. ChangesSince gives the changes after the first `count`, false when the
+  // log no longer holds them all (it keeps the latest few thousand).
+  uint64_t uid() const { return uid_; }
+  uint64_t change_count() const { return log_first_ + log_.size(); }
+  bool ChangesSince(uint64_t count, const GraphChange** begin, const GraphChange** end) const;
 
  private:
   GraphNode& Mutable(int id);
   static void Unlink(GraphNode& node, int slot);
+  void Log(const GraphChange& change);
 
   std::vector<GraphNode> nodes_;
   std::unordered_map<int, int> slot_of_;
   std::vector<int> free_slots_;
+  int intermediate_count_ = 0;
+  uint64_t uid_ = 0;
+  uint64_t log_first_ = 0;  // changes dropped from the front of log_
+  std::vector<GraphChange> log_;
 };
 
 struct NodeMargin {

@@ -1,6 +1,8 @@
 #ifndef EVOLOOP_SLAM_TRANSITION_MODEL_H_
 #define EVOLOOP_SLAM_TRANSITION_MODEL_H_
 
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "slam/neighbors.h"
@@ -67,9 +69,17 @@ class TransitionModel {
   double virtual_place_prior_ = 0.0;
 };
 
-// The transition matrix over {VP} + places in sparse columns: the columns of places reach
-// about 2x16 + 1 places, every other row holds the column's `others` value (0 unless T < 1),
-// so memory and the product grow linearly with the number of places.
+// The transition matrix over {VP} + places. A place's column holds a value per graph margin
+// (the curve, normalised for that column), its own entry, and `others` for every place beyond
+// margin 16. Build keeps, for every node in the graph, the nodes within margin 16 (its region)
+// and how many states each holds per margin, and brings them up to date from the graph's
+// change log: per frame a node joins (a leaf, whose region is its neighbour's one margin on)
+// and one leaves STM, so a build costs about one region, a loop closure about one region per
+// node near it, instead of a walk from every node. Loop closures chain the laps of a drive at
+// margin 0, so regions hold most of WM (70 % of 1000 nodes in the pipeline bench): the product
+// still costs about N^2 / 2 additions, done as a gather over the regions. Graph distances are
+// symmetric, so a place's region is also its row. Graphs with intermediate nodes (whose walks
+// are not symmetric) are built column by column as RTAB-Map's full build does.
 class TransitionMatrix {
  public:
   // ids: the states, ascending, VP (-1) first, then the candidate places, every one a WM
@@ -87,26 +97,70 @@ class TransitionMatrix {
   // A column by id, place rows keyed by id.
   TransitionColumn Column(int col_id) const;
 
+  // How the last build went, for tests and benchmarks: whether it followed the graph's change
+  // log (rather than walking from every node), and the region entries the product reads.
+  bool followed_changes() const { return followed_; }
+  size_t region_entries() const;
+
  private:
+  static constexpr int kLevels = TransitionModel::kMaxMargin + 1;  // margins 0..16
+
   int IndexOf(int id) const;  // -1 when absent
+
+  // Column by column (graphs with intermediate nodes).
+  void BuildColumns(const TransitionModel& model, const NodeGraph& graph, NeighborSearch* search);
+  // Regions: from scratch, or from the change log (false when it cannot be followed).
+  void BuildRegions(const NodeGraph& graph, NeighborSearch* search);
+  bool FollowChanges(const NodeGraph& graph, NeighborSearch* search);
+  void AttachLeaf(int leaf, int anchor, int weight);
+  bool WalkRegion(int tid, const NodeGraph& graph, NeighborSearch* search);
+  bool UpdateStates();  // false when a state has no region (start afresh)
+  void SetState(int tid, bool state);
+  void NormalizeColumns(const TransitionModel& model);
 
   struct Span {
     int begin = 0;
     int count = 0;
   };
   std::vector<int> ids_;
+  std::vector<int> row_of_slot_;
+  std::vector<int> slot_of_row_;
+  std::vector<int> scratch_slots_;
+  bool by_columns_ = false;
+
+  // By columns.
   std::vector<double> virtual_place_;             // per column
   std::vector<double> others_;                    // per column
   std::vector<Span> spans_;                       // per column, into entries_
   std::vector<TransitionColumn::Entry> entries_;  // rows are indices into ids_
-
-  // Scratch kept between builds.
-  std::vector<int> row_of_slot_;
-  std::vector<int> slot_of_row_;
   std::vector<char> done_;
   std::vector<TransitionColumn::Entry> raw_;  // a neighbourhood's curve values
   std::vector<int> group_;                    // indices into raw_ of its margin-0 places
-  TransitionColumn column_;
+
+  // By regions. Nodes are numbered in order of arrival (tids), never reused until a rebuild,
+  // so that a removed node's stale entries stay harmless.
+  struct Node {
+    int slot = -1;                      // -1 once removed
+    bool state = false;                 // a place of the last build
+    std::array<int, kLevels> states{};  // places of the last build at each margin
+    std::vector<uint32_t> region;       // tid * kLevels + margin, itself included
+  };
+  std::vector<Node> nodes_;
+  std::vector<int> tid_of_slot_;
+  size_t removed_ = 0;
+  uint64_t graph_uid_ = 0;
+  uint64_t graph_changes_ = 0;
+  bool followed_ = false;
+  std::vector<int> tid_of_row_;
+  std::vector<uint32_t> stamp_;  // per tid, for FollowChanges
+  uint32_t stamp_value_ = 0;
+  double vp_vp_ = 0.0;  // the VP column
+  double vp_others_ = 0.0;
+  double place_vp_ = 0.0;                // a place column's VP row
+  std::vector<double> level_;            // per tid * kLevels: the column's value at each margin
+  std::vector<double> self_;             // per tid: its own entry
+  std::vector<double> background_;       // per tid: `others`
+  mutable std::vector<double> weights_;  // Multiply's scratch, per tid * kLevels
 };
 
 }  // namespace evoloop::slam

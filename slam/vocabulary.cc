@@ -9,13 +9,6 @@
 #include "slam/descriptor_index.h"
 
 namespace evoloop::slam {
-namespace {
-
-bool Closer(const Neighbor& a, const Neighbor& b) {
-  return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
-}
-
-}  // namespace
 
 Vocabulary::Vocabulary(const VocabularyOptions& options)
     : options_(options), index_(options.index) {}
@@ -45,10 +38,6 @@ std::vector<int> Vocabulary::Quantize(const std::vector<Descriptor>& descriptors
       options_.index.strategy == SearchStrategy::kBruteForce ? size_t{2} : size_t{1};
   const bool search_index = index_.size() >= min_indexed;
 
-  // The index does not change during a frame: search it for all descriptors at once, as
-  // RTAB-Map's knnSearch does.
-  std::vector<NearestTwo> indexed;
-  if (search_index) indexed = index_.Search(descriptors);
   // This frame's new words so far, searched by brute force (k = 2, or 1 when only one).
   DescriptorIndex frame_words(DescriptorIndexOptions{SearchStrategy::kBruteForce});
 
@@ -56,29 +45,22 @@ std::vector<int> Vocabulary::Quantize(const std::vector<Descriptor>& descriptors
   word_ids.reserve(descriptors.size());
   for (size_t i = 0; i < descriptors.size(); ++i) {
     const Descriptor& descriptor = descriptors[i];
-    Neighbor candidates[4];
-    int count = 0;
-    if (search_index) {
-      for (int k = 0; k < indexed[i].count; ++k) candidates[count++] = indexed[i].neighbors[k];
-    }
-    if (options_.new_words_compared_together && frame_words.size() > 0) {
-      const NearestTwo found = frame_words.Search(descriptor);
-      for (int k = 0; k < found.count; ++k) candidates[count++] = found.neighbors[k];
-    }
     // RTAB-Map merges both lists in a multimap keyed by distance, index results first; those
-    // have lower ids than this frame's words, so (distance, id) is the same order.
-    for (int a = 1; a < count; ++a) {  // insertion sort of at most 4
-      for (int b = a; b > 0 && Closer(candidates[b], candidates[b - 1]); --b) {
-        std::swap(candidates[b], candidates[b - 1]);
-      }
+    // have lower ids than this frame's words, so (distance, id) is the same order. The index
+    // starts from this frame's two, which lets a bounded search stop sooner.
+    NearestTwo candidates;
+    if (options_.new_words_compared_together && frame_words.size() > 0) {
+      candidates = frame_words.Search(descriptor);
     }
-
+    if (search_index) candidates = index_.Search(descriptor, candidates, options_.nndr_ratio);
+    const int count = candidates.count;
+    const Neighbor& nearest = candidates.neighbors[0];
     const bool accepted =
-        count >= 2 && !(static_cast<float>(candidates[0].distance) >
-                        options_.nndr_ratio * static_cast<float>(candidates[1].distance));
+        count >= 2 && !(static_cast<float>(nearest.distance) >
+                        options_.nndr_ratio * static_cast<float>(candidates.neighbors[1].distance));
     if (accepted) {
-      Reference(candidates[0].id, node_id);
-      word_ids.push_back(candidates[0].id);
+      Reference(nearest.id, node_id);
+      word_ids.push_back(nearest.id);
       continue;
     }
     const int id = ++last_word_id_;
@@ -142,6 +124,42 @@ std::map<int, float> Vocabulary::RawLikelihood(
     }
   }
   return likelihood;
+}
+
+void Vocabulary::RawLikelihood(const std::vector<int>& query_word_ids,
+                               const std::vector<int>& candidates, size_t in_ram_nodes,
+                               const std::vector<size_t>& entries,
+                               std::vector<float>* scores) const {
+  scores->assign(candidates.size(), 0.0f);
+  if (in_ram_nodes == 0) return;
+  std::vector<int> words;
+  words.reserve(query_word_ids.size());
+  for (int id : query_word_ids) {
+    if (id > 0) words.push_back(id);
+  }
+  std::sort(words.begin(), words.end());
+  words.erase(std::unique(words.begin(), words.end()), words.end());
+
+  const float n_total = static_cast<float>(in_ram_nodes);
+  for (int word_id : words) {
+    auto word = words_.find(word_id);
+    if (word == words_.end()) continue;
+    const std::map<int, int>& refs = word->second.references;
+    const float n_w = static_cast<float>(refs.size());
+    if (n_w == 0.0f) continue;
+    const float idf = std::log10(n_total / n_w);
+    if (idf == 0.0f) continue;
+    // Both ascending: a moving lower bound finds each referencing node among the candidates.
+    auto from = candidates.begin();
+    for (const auto& [node, count] : refs) {
+      from = std::lower_bound(from, candidates.end(), node);
+      if (from == candidates.end()) break;
+      if (*from != node) continue;
+      const size_t k = static_cast<size_t>(from - candidates.begin());
+      if (entries[k] == 0) continue;
+      (*scores)[k] += (static_cast<float>(count) * idf) / static_cast<float>(entries[k]);
+    }
+  }
 }
 
 const std::map<int, int>* Vocabulary::References(int word_id) const {

@@ -56,6 +56,11 @@ class Vocabulary {
   std::map<int, float> RawLikelihood(const std::vector<int>& query_word_ids,
                                      const std::set<int>& candidates, size_t in_ram_nodes,
                                      const std::map<int, size_t>& entries_per_node) const;
+  // The same over ascending candidates with their n_j alongside (entries[k] for
+  // candidates[k]): (*scores)[k], with the same arithmetic in the same order, without maps.
+  void RawLikelihood(const std::vector<int>& query_word_ids, const std::vector<int>& candidates,
+                     size_t in_ram_nodes, const std::vector<size_t>& entries,
+                     std::vector<float>* scores) const;
 
   size_t size() const { return words_.size(); }
   size_t node_count() const { return node_words_.size(); }

@@ -562,9 +562,11 @@ class DenseReference {
   std::map<int, double> posterior_;
 };
 
-// A random run: new nodes through STM into WM, loop closures, intermediate nodes, proximity
+// A random run: new nodes through STM into WM, loop closures, intermediate nodes (with
+// probability `intermediate`; without any the filter follows the graph's changes), proximity
 // links, transfers to LTM, tf-idf-like scores.
-void CompareWithReference(const PredictionLc& curve, double vp_prior, unsigned seed) {
+void CompareWithReference(const PredictionLc& curve, double vp_prior, unsigned seed,
+                          double intermediate = 0.08) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   BayesFilterOptions options;
@@ -577,7 +579,7 @@ void CompareWithReference(const PredictionLc& curve, double vp_prior, unsigned s
   int next_id = 1;
   for (int frame = 0; frame < 80; ++frame) {
     const int id = next_id++;
-    graph.AddNode(id, /*in_stm=*/true, /*intermediate=*/unit(rng) < 0.08);
+    graph.AddNode(id, /*in_stm=*/true, /*intermediate=*/unit(rng) < intermediate);
     if (id > 1 && graph.Contains(id - 1)) graph.AddLink(id - 1, id, GraphLinkType::kNeighbor);
     stm.push_back(id);
     const std::vector<int> ids = graph.Ids();
@@ -617,6 +619,158 @@ TEST(BayesFilterTest, SparseUpdateEqualsDenseReference) {
   PredictionLc heavy;
   heavy.fill(0.5);  // T = 9: every column rescaled, the smallest values zeroed
   CompareWithReference(heavy, 0.7, 5);
+  // Without intermediate nodes the transition follows the graph's change log.
+  CompareWithReference(kDefaultPredictionLc, 0.9, 6, 0.0);
+  CompareWithReference(kPaperCurve, 0.9, 7, 0.0);
+  CompareWithReference(kLowCurve, 0.9, 8, 0.0);
+  CompareWithReference(heavy, 0.7, 9, 0.0);
+}
+
+// --- Following the graph's changes (TransitionMatrix regions) --------------------------------
+
+// Every entry of two matrices over the same states, and their products with `x`.
+void ExpectSameMatrix(const TransitionMatrix& a, const TransitionMatrix& b, int frame) {
+  ASSERT_EQ(a.ids(), b.ids()) << "frame " << frame;
+  for (int col : a.ids()) {
+    for (int row : a.ids()) {
+      ASSERT_NEAR(a.At(row, col), b.At(row, col), 1e-15)
+          << "frame " << frame << " row " << row << " col " << col;
+    }
+    EXPECT_EQ(a.Column(col).entries.size(), b.Column(col).entries.size()) << frame << " " << col;
+  }
+  std::vector<double> x(a.ids().size());
+  for (size_t k = 0; k < x.size(); ++k) x[k] = 1.0 / (1.0 + static_cast<double>((k * 7) % 11));
+  std::vector<double> ya, yb;
+  a.Multiply(x, &ya);
+  b.Multiply(x, &yb);
+  for (size_t k = 0; k < x.size(); ++k) ASSERT_NEAR(ya[k], yb[k], 1e-13) << frame << " " << k;
+}
+
+// A drive as the detector makes one: a new node in STM each frame linked to the previous one,
+// the oldest STM node into WM, rehearsal merges (a new leaf removed), loop closures from the
+// newest node (in STM) and between WM nodes, proximity links, transfers to LTM, and now and
+// then a subset of the candidates as states. The matrix kept across frames must equal one built
+// from scratch, and must follow the change log on most frames.
+TEST(TransitionTest, FollowingTheGraphsChangesEqualsAFreshBuild) {
+  for (unsigned seed : {11u, 12u, 13u}) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const TransitionModel model(seed == 13u ? kLowCurve : kDefaultPredictionLc, 0.9);
+    NodeGraph graph;
+    TransitionMatrix kept;
+    NeighborSearch search;
+    std::vector<int> stm;
+    int next_id = 1;
+    int followed = 0;
+    int frames = 0;
+    for (int frame = 0; frame < 150; ++frame) {
+      const int id = next_id++;
+      graph.AddNode(id, /*in_stm=*/true);
+      if (!stm.empty()) graph.AddLink(stm.back(), id, GraphLinkType::kNeighbor);
+      stm.push_back(id);
+      if (stm.size() > 2 && unit(rng) < 0.1) {  // a rehearsal merge: the new leaf goes
+        graph.RemoveNode(id);
+        stm.pop_back();
+      }
+      const std::vector<int> wm = graph.CandidateIds();
+      if (wm.size() > 20 && unit(rng) < 0.15) {
+        const int old = wm[static_cast<size_t>(unit(rng) * (wm.size() - 10))];
+        graph.AddLink(old, stm.back(), GraphLinkType::kLoopClosure);
+      }
+      if (wm.size() > 20 && unit(rng) < 0.05) {  // between two WM nodes
+        const size_t a = static_cast<size_t>(unit(rng) * wm.size());
+        const size_t b = (a + 1 + static_cast<size_t>(unit(rng) * (wm.size() - 1))) % wm.size();
+        graph.AddLink(
+            wm[a], wm[b],
+            unit(rng) < 0.5 ? GraphLinkType::kLoopClosure : GraphLinkType::kLocalSpaceClosure);
+      }
+      if (stm.size() > 5) {
+        graph.SetInStm(stm.front(), false);
+        stm.erase(stm.begin());
+      }
+      if (wm.size() > 60 && unit(rng) < 0.03) graph.RemoveNode(wm[wm.size() / 3]);  // to LTM
+      std::vector<int> ids = {kVirtualPlaceId};
+      for (int place : graph.CandidateIds()) {
+        if (unit(rng) < 0.9 || frame % 7 != 3) ids.push_back(place);
+      }
+      kept.Build(model, ids, graph, &search);
+      TransitionMatrix fresh;
+      fresh.Build(model, ids, graph, &search);
+      EXPECT_FALSE(fresh.followed_changes());
+      ExpectSameMatrix(kept, fresh, frame);
+      if (HasFatalFailure()) return;
+      followed += kept.followed_changes() ? 1 : 0;
+      ++frames;
+    }
+    EXPECT_GT(followed, frames * 3 / 4) << "seed " << seed;
+  }
+}
+
+TEST(TransitionTest, ACopiedOrChangedGraphIsBuiltAfresh) {
+  NodeGraph graph = Chain(30, 5);
+  const TransitionModel model(kDefaultPredictionLc, 0.9);
+  NeighborSearch search;
+  TransitionMatrix m;
+  m.Build(model, States(graph), graph, &search);
+  EXPECT_FALSE(m.followed_changes());
+  m.Build(model, States(graph), graph, &search);
+  EXPECT_TRUE(m.followed_changes());  // nothing changed
+  const NodeGraph copy = graph;
+  EXPECT_NE(copy.uid(), graph.uid());
+  m.Build(model, States(copy), copy, &search);
+  EXPECT_FALSE(m.followed_changes());
+  // A removed link can lengthen paths: built afresh, with the same values as a fresh matrix.
+  NodeGraph looped = Chain(30, 5);
+  looped.AddLink(4, 25, GraphLinkType::kLoopClosure);
+  m.Build(model, States(looped), looped, &search);
+  looped.RemoveLink(4, 25);
+  m.Build(model, States(looped), looped, &search);
+  EXPECT_FALSE(m.followed_changes());
+  TransitionMatrix fresh;
+  fresh.Build(model, States(looped), looped, &search);
+  ExpectSameMatrix(m, fresh, 0);
+  // An intermediate node: column by column, then afresh once it is gone.
+  looped.SetIntermediate(10, true);
+  m.Build(model, States(looped), looped, &search);
+  EXPECT_FALSE(m.followed_changes());
+  looped.SetIntermediate(10, false);
+  m.Build(model, States(looped), looped, &search);
+  fresh.Build(model, States(looped), looped, &search);
+  ExpectSameMatrix(m, fresh, 1);
+}
+
+TEST(NodeGraphTest, ChangeLogRecordsNodesLinksAndLeaves) {
+  NodeGraph graph;
+  const uint64_t start = graph.change_count();
+  graph.AddNode(1);
+  graph.AddNode(2);
+  graph.AddLink(1, 2, GraphLinkType::kNeighbor);
+  graph.AddLink(1, 2, GraphLinkType::kNeighbor);  // already there: no change
+  graph.AddNode(3);
+  graph.AddLink(2, 3, GraphLinkType::kLoopClosure);
+  graph.SetInStm(3, true);  // not a change of distances
+  graph.RemoveNode(3);
+  const GraphChange* begin = nullptr;
+  const GraphChange* end = nullptr;
+  ASSERT_TRUE(graph.ChangesSince(start, &begin, &end));
+  ASSERT_EQ(end - begin, 6);
+  EXPECT_EQ(begin[0].kind, GraphChange::Kind::kNodeAdded);
+  EXPECT_EQ(begin[2].kind, GraphChange::Kind::kLinkAdded);
+  EXPECT_EQ(begin[2].leaf, graph.SlotOf(2));  // 2 had no link yet
+  EXPECT_EQ(begin[4].type, GraphLinkType::kLoopClosure);
+  EXPECT_EQ(begin[5].kind, GraphChange::Kind::kNodeRemoved);
+  EXPECT_EQ(begin[5].degree, 1);
+  EXPECT_EQ(begin[5].b, graph.SlotOf(2));
+  EXPECT_TRUE(graph.ChangesSince(graph.change_count(), &begin, &end));
+  EXPECT_EQ(begin, end);
+  EXPECT_FALSE(graph.ChangesSince(graph.change_count() + 1, &begin, &end));
+  graph.RemoveLink(1, 2);
+  ASSERT_TRUE(graph.ChangesSince(graph.change_count() - 1, &begin, &end));
+  EXPECT_EQ(begin->kind, GraphChange::Kind::kOther);
+  // The log keeps the latest few thousand changes.
+  for (int id = 10; id < 6000; ++id) graph.AddNode(id);
+  EXPECT_FALSE(graph.ChangesSince(start, &begin, &end));
+  EXPECT_TRUE(graph.ChangesSince(graph.change_count() - 100, &begin, &end));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "slam/vocabulary.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
@@ -181,36 +182,40 @@ TEST(Vocabulary, QuantizeFrameNumbersTheRegistrationFeaturesNegatively) {
 
 TEST(DescriptorIndex, HashingIsExactWithinItsGuaranteedRadius) {
   std::mt19937_64 rng(3);
-  for (int radius : {0, 1, 2}) {
-    DescriptorIndexOptions hashing;
-    hashing.probe_radius = radius;
-    hashing.max_unindexed = 256;  // rebuild often, to test the tables and the linear tail
-    DescriptorIndex index(hashing);
-    DescriptorIndex exact(DescriptorIndexOptions{SearchStrategy::kBruteForce});
-    std::vector<Descriptor> stored;
-    for (int i = 1; i <= 5000; ++i) {
-      stored.push_back(Random(rng));
-      index.Add(i, stored.back());
-      exact.Add(i, stored.back());
-    }
-    for (int i = 1; i <= 5000; i += 2) {
-      ASSERT_TRUE(index.Remove(i));
-      exact.Remove(i);
-    }
-    EXPECT_FALSE(index.Remove(1));
-    EXPECT_EQ(index.size(), 2500u);
-    const int guaranteed = (radius + 1) * 16 - 1;
-    std::uniform_int_distribution<int> bit(0, 255);
-    for (int q = 0; q < 300; ++q) {
-      Descriptor query = stored[2 * (q % 2500) + 1];  // an even id, still stored
-      std::set<int> flipped;
-      while (static_cast<int>(flipped.size()) < guaranteed) flipped.insert(bit(rng));
-      for (int b : flipped) query[b / 8] ^= uint8_t(1u << (b % 8));
-      const NearestTwo got = index.Search(query);
-      const NearestTwo want = exact.Search(query);
-      ASSERT_GE(got.count, 1);
-      EXPECT_EQ(got.neighbors[0].id, want.neighbors[0].id);
-      EXPECT_EQ(got.neighbors[0].distance, guaranteed);
+  // Bounded (the default) and exhaustive (max_candidates 0) searches.
+  for (size_t max_candidates : {size_t{2048}, size_t{0}}) {
+    for (int radius : {0, 1, 2}) {
+      DescriptorIndexOptions hashing;
+      hashing.probe_radius = radius;
+      hashing.max_unindexed = 256;  // rebuild often, to test the tables and the linear tail
+      hashing.max_candidates = max_candidates;
+      DescriptorIndex index(hashing);
+      DescriptorIndex exact(DescriptorIndexOptions{SearchStrategy::kBruteForce});
+      std::vector<Descriptor> stored;
+      for (int i = 1; i <= 5000; ++i) {
+        stored.push_back(Random(rng));
+        index.Add(i, stored.back());
+        exact.Add(i, stored.back());
+      }
+      for (int i = 1; i <= 5000; i += 2) {
+        ASSERT_TRUE(index.Remove(i));
+        exact.Remove(i);
+      }
+      EXPECT_FALSE(index.Remove(1));
+      EXPECT_EQ(index.size(), 2500u);
+      const int guaranteed = (radius + 1) * 16 - 1;
+      std::uniform_int_distribution<int> bit(0, 255);
+      for (int q = 0; q < 300; ++q) {
+        Descriptor query = stored[2 * (q % 2500) + 1];  // an even id, still stored
+        std::set<int> flipped;
+        while (static_cast<int>(flipped.size()) < guaranteed) flipped.insert(bit(rng));
+        for (int b : flipped) query[b / 8] ^= uint8_t(1u << (b % 8));
+        const NearestTwo got = index.Search(query);
+        const NearestTwo want = exact.Search(query);
+        ASSERT_GE(got.count, 1);
+        EXPECT_EQ(got.neighbors[0].id, want.neighbors[0].id);
+        EXPECT_EQ(got.neighbors[0].distance, guaranteed);
+      }
     }
   }
   EXPECT_THROW(DescriptorIndex(DescriptorIndexOptions{SearchStrategy::kMultiIndexHashing, 4}),
@@ -218,6 +223,96 @@ TEST(DescriptorIndex, HashingIsExactWithinItsGuaranteedRadius) {
   DescriptorIndex index;
   index.Add(7, Bits(3));
   EXPECT_THROW(index.Add(7, Bits(4)), std::invalid_argument);
+}
+
+// A descriptor `bits` random bits away from `d`.
+Descriptor Near(const Descriptor& d, int bits, std::mt19937_64& rng) {
+  std::set<int> flipped;
+  std::uniform_int_distribution<int> bit(0, 255);
+  while (static_cast<int>(flipped.size()) < bits) flipped.insert(bit(rng));
+  Descriptor out = d;
+  for (int b : flipped) out[b / 8] ^= uint8_t(1u << (b % 8));
+  return out;
+}
+
+// The ratio test's outcome as Vocabulary::Quantize takes it: the nearest id, or 0 (a new word).
+int Outcome(const NearestTwo& found, float ratio) {
+  const bool accepted =
+      found.count >= 2 && !(static_cast<float>(found.neighbors[0].distance) >
+                            ratio * static_cast<float>(found.neighbors[1].distance));
+  return accepted ? found.neighbors[0].id : 0;
+}
+
+// Real ORB words crowd round a few patterns: here 20000 words 16 bits from one pattern, so
+// that each 16-bit substring of a query near it is shared by thousands. The bounded search
+// finds the planted neighbours through the 64- and 32-bit substrings and certifies the ratio
+// test's outcome, with a small budget; so does the exhaustive one, scoring the whole crowd.
+TEST(DescriptorIndex, BoundedSearchDecidesTheRatioTestInACrowd) {
+  std::mt19937_64 rng(5);
+  const Descriptor pattern = Random(rng);
+  DescriptorIndexOptions small_budget;
+  small_budget.max_candidates = 512;
+  DescriptorIndexOptions exhaustive;
+  exhaustive.max_candidates = 0;
+  DescriptorIndex bounded(small_budget), full(exhaustive);
+  DescriptorIndex exact(DescriptorIndexOptions{SearchStrategy::kBruteForce});
+  int id = 0;
+  auto add = [&](const Descriptor& d) {
+    ++id;
+    bounded.Add(id, d);
+    full.Add(id, d);
+    exact.Add(id, d);
+  };
+  for (int i = 0; i < 20000; ++i) add(Near(pattern, 16, rng));
+  std::vector<Descriptor> queries;
+  for (int q = 0; q < 200; ++q) {
+    queries.push_back(Near(pattern, 14, rng));
+    // Two planted neighbours, 1..3 bits away and as far or one bit farther: rejected by the
+    // ratio test when as far, accepted otherwise.
+    const int nearest = 1 + q % 3;
+    add(Near(queries.back(), nearest, rng));
+    add(Near(queries.back(), nearest + (q / 3) % 2, rng));
+  }
+  for (int i = 0; i < 5000; ++i) add(Random(rng));  // and unrelated words
+  int accepted = 0;
+  for (const Descriptor& query : queries) {
+    const int want = Outcome(exact.Search(query), 0.8f);
+    EXPECT_EQ(Outcome(bounded.Search(query, NearestTwo{}, 0.8f), 0.8f), want);
+    EXPECT_EQ(Outcome(full.Search(query, NearestTwo{}, 0.8f), 0.8f), want);
+    accepted += want != 0;
+  }
+  EXPECT_GT(accepted, 50);  // both outcomes occur
+  EXPECT_LT(accepted, 150);
+}
+
+// Seeds (this frame's words, not indexed yet) take part as candidates, ties to the lower id.
+TEST(DescriptorIndex, SeedsJoinTheCandidates) {
+  std::mt19937_64 rng(9);
+  for (size_t max_candidates : {size_t{2048}, size_t{0}}) {
+    DescriptorIndexOptions options;
+    options.max_candidates = max_candidates;
+    DescriptorIndex index(options);
+    const Descriptor a = Random(rng);
+    for (int i = 1; i <= 3000; ++i) index.Add(i, i == 7 ? Near(a, 5, rng) : Random(rng));
+    NearestTwo seeds;
+    seeds.neighbors[0] = {5001, 2};
+    seeds.neighbors[1] = {5002, 5};
+    seeds.count = 2;
+    // Without a ratio: the exact two (a ratio may stop once the outcome is certain).
+    const NearestTwo found = index.Search(a, seeds, 0.0f);
+    ASSERT_EQ(found.count, 2);
+    EXPECT_EQ(found.neighbors[0].id, 5001);
+    EXPECT_EQ(found.neighbors[0].distance, 2);
+    EXPECT_EQ(found.neighbors[1].id, 7);  // 5 bits, as the seed, and the lower id
+    EXPECT_EQ(found.neighbors[1].distance, 5);
+    EXPECT_EQ(Outcome(index.Search(a, seeds, 0.8f), 0.8f), 5001);
+    NearestTwo one;
+    one.neighbors[0] = {5001, 9};
+    one.count = 1;
+    const NearestTwo merged = index.Search(a, one, 0.8f);
+    EXPECT_EQ(merged.neighbors[0].id, 7);
+    EXPECT_EQ(merged.neighbors[1].id, 5001);
+  }
 }
 
 // The corridor frames' words, extracted once per test process.
@@ -290,7 +385,7 @@ TEST(VocabularyOnRealImages, CorridorVocabularyIsDeterministic) {
     EXPECT_EQ(ids_a, ids_b);
     EXPECT_EQ(a.size(), b.size());
     EXPECT_EQ(a.last_word_id(), b.last_word_id());
-    // Measured: 26756 words with brute force, 26721 with hashing (probe radius 1).
+    // Measured: 26756 words with brute force, 26723 with hashing (26720 exhaustive).
     EXPECT_GT(a.size(), 25000u);
     EXPECT_LT(a.size(), 28000u);
   }
@@ -308,10 +403,10 @@ std::map<int, std::pair<size_t, size_t>> Origins(const std::vector<std::vector<i
   return origin;
 }
 
-TEST(VocabularyOnRealImages, HashingAssignsNearlyTheSameWordsAsBruteForce) {
-  EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(CorridorDir());
+// The share of (frame, feature) assignments equal to brute force's, and the vocabulary size.
+std::pair<double, size_t> AgreementWithBruteForce(const VocabularyOptions& options) {
   Vocabulary exact(BruteForce());
-  Vocabulary hashed;
+  Vocabulary hashed(options);
   const auto ids_exact = BuildCorridorVocabulary(exact);
   const auto ids_hashed = BuildCorridorVocabulary(hashed);
   const auto origin_exact = Origins(ids_exact);
@@ -323,9 +418,26 @@ TEST(VocabularyOnRealImages, HashingAssignsNearlyTheSameWordsAsBruteForce) {
       same += origin_exact.at(ids_exact[f][k]) == origin_hashed.at(ids_hashed[f][k]);
     }
   }
-  const double agreement = double(same) / double(total);
-  EXPECT_GE(agreement, 0.99) << same << "/" << total;  // measured 0.9978 (33822/33895)
-  EXPECT_NEAR(double(hashed.size()), double(exact.size()), 0.01 * exact.size());
+  return {double(same) / double(total), hashed.size()};
+}
+
+TEST(VocabularyOnRealImages, HashingAssignsNearlyTheSameWordsAsBruteForce) {
+  EVOLOOP_REQUIRE_SHARED_DATA_OR_SKIP(CorridorDir());
+  const size_t exact_size = [] {
+    Vocabulary exact(BruteForce());
+    BuildCorridorVocabulary(exact);
+    return exact.size();
+  }();
+  // The bounded search (the default) and the exhaustive one (max_candidates 0).
+  for (size_t max_candidates : {size_t{2048}, size_t{0}}) {
+    VocabularyOptions options;
+    options.index.max_candidates = max_candidates;
+    const auto [agreement, size] = AgreementWithBruteForce(options);
+    std::printf("max_candidates %zu: %.4f of the assignments as brute force, %zu words (%zu)\n",
+                max_candidates, agreement, size, exact_size);
+    EXPECT_GE(agreement, 0.99);  // measured 0.9979 (bounded), 0.9978 (exhaustive)
+    EXPECT_NEAR(double(size), double(exact_size), 0.01 * exact_size);
+  }
 }
 
 TEST(VocabularyOnRealImages, TfIdfFindsTheFirstLapOnTheSecond) {
