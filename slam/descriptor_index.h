@@ -80,6 +80,9 @@ class DescriptorIndex {
   // search may stop as soon as no unseen descriptor can change the test's outcome or the
   // nearest id, so the second may be farther than the true second. ratio <= 0: as Search.
   NearestTwo Search(const Descriptor& query, const NearestTwo& seeds, float ratio) const;
+  // The exact two nearest, every stored descriptor scored whatever the strategy: the reference
+  // that checks measure the search against (slow: linear in the size).
+  NearestTwo SearchAll(const Descriptor& query) const;
 
  private:
   using Code = std::array<uint64_t, 4>;

@@ -4,6 +4,7 @@
 target_sources(evoloop_slam PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/correspondences.cc
   ${CMAKE_CURRENT_LIST_DIR}/descriptor_index.cc
+  ${CMAKE_CURRENT_LIST_DIR}/descriptor_index_bounded.cc
   ${CMAKE_CURRENT_LIST_DIR}/features.cc
   ${CMAKE_CURRENT_LIST_DIR}/pnp_ransac.cc
   ${CMAKE_CURRENT_LIST_DIR}/verification.cc

@@ -70,6 +70,8 @@ class Vocabulary {
   const std::map<int, int>* References(int word_id) const;
   const Descriptor* WordDescriptor(int word_id) const;
   const VocabularyOptions& options() const { return options_; }
+  // The words of earlier frames (this frame's join at the next Quantize), for checks.
+  const DescriptorIndex& index() const { return index_; }
 
  private:
   struct Word {
