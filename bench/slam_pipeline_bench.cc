@@ -8,7 +8,9 @@
 //   taskset -c 0 build/bin/evoloop_slam_pipeline_bench --quick    # 250 and 500 only
 //   options: --quick (or EVOLOOP_BENCH_QUICK=1), --wm_sizes=250,500,1000,
 //            --frames_per_size=50, --preset=lab|easy|hard, --seed=1, --trace=FILE (each
-//            processed frame's results, no times: compare two builds); plus Google Benchmark's.
+//            processed frame's results, no times: compare two builds), --check_search (each
+//            timed frame's words searched again, against brute force: agreement, no useful
+//            times); plus Google Benchmark's.
 //
 // One detector is fed the frames of one drive: the robot goes slowly round the room (a lap of
 // 157 frames, each lap on a slightly different ellipse) while turning 0.45 rad per frame, so
@@ -64,6 +66,9 @@ struct BenchOptions {
   std::string preset = "lab";
   uint64_t seed = 1;
   std::string trace;  // --trace=FILE: one line of results per processed frame
+  // --check_search: after each timed frame, its words searched again in the vocabulary's index
+  // and by brute force over the same words (slow; times of such a run mean nothing).
+  bool check_search = false;
 };
 
 BenchOptions& Options() {
@@ -132,6 +137,16 @@ struct TimedFrame {
   bool loop_closure = false;
   size_t words = 0;
   size_t dictionary = 0;
+  int node_id = 0;
+};
+
+// How often the index's search gives brute force's answer on a frame's words (no frame words as
+// seeds: the index alone). Outcome: the matched word, or none when the ratio test fails.
+struct SearchAgreement {
+  size_t queries = 0;
+  size_t same_outcome = 0;
+  size_t same_nearest = 0;  // among queries brute force accepts: the same word
+  size_t accepted = 0;      // by brute force
 };
 
 // The one drive every benchmark continues: world, rendered frames and the detector.
@@ -190,8 +205,36 @@ class Drive {
     t.loop_closure = r.loop_closure_id != 0;
     t.words = r.words;
     t.dictionary = r.dictionary_size;
+    t.node_id = r.ref_id;
     Trace(next_ - 1, r);
     return t;
+  }
+
+  // The node's words against the index as its quantisation saw it (the frame's own new words
+  // wait to join it; a rehearsal merge since removes only what both searches lose).
+  void CheckSearch(int node_id, SearchAgreement* agreement) const {
+    const slam::Node* node = detector_.memory().Find(node_id);
+    if (node == nullptr) return;  // merged into the previous node
+    const slam::Vocabulary& vocabulary = detector_.memory().vocabulary();
+    const float ratio = vocabulary.options().nndr_ratio;
+    auto outcome = [ratio](const slam::NearestTwo& n) {
+      const bool ok = n.count >= 2 && !(static_cast<float>(n.neighbors[0].distance) >
+                                        ratio * static_cast<float>(n.neighbors[1].distance));
+      return ok ? n.neighbors[0].id : 0;
+    };
+    const slam::FrameFeatures& f = node->features;
+    for (size_t i = 0; i < f.word_count && i < f.descriptors.size(); ++i) {
+      const slam::NearestTwo exact = vocabulary.index().SearchAll(f.descriptors[i]);
+      const slam::NearestTwo found =
+          vocabulary.index().Search(f.descriptors[i], slam::NearestTwo{}, ratio);
+      const int want = outcome(exact);
+      ++agreement->queries;
+      agreement->same_outcome += outcome(found) == want;
+      if (want != 0) {
+        ++agreement->accepted;
+        agreement->same_nearest += found.count > 0 && found.neighbors[0].id == want;
+      }
+    }
   }
 
  private:
@@ -259,8 +302,10 @@ void BM_SlamFrame(benchmark::State& state) {
   Row row;
   row.wm_target = target;
   row.wm_first = drive.wm_size();
+  SearchAgreement agreement;
   for (auto _ : state) {
     const TimedFrame t = drive.ProcessNext();
+    if (Options().check_search) drive.CheckSearch(t.node_id, &agreement);
     state.SetIterationTime(t.wall_ms / 1000.0);
     if (!t.processed) {
       state.SkipWithError("a frame was not processed (stamps must be 1 s apart)");
@@ -297,6 +342,17 @@ void BM_SlamFrame(benchmark::State& state) {
   Rows().push_back(row);
   std::fprintf(stderr, "row: ");
   PrintRow(stderr, row);
+  if (Options().check_search && agreement.queries > 0) {
+    std::fprintf(
+        stderr,
+        "search check at WM %d: %zu queries, ratio-test outcome as brute force %zu "
+        "(%.4f); accepted by brute force %zu, same word %zu (%.4f)\n",
+        target, agreement.queries, agreement.same_outcome,
+        double(agreement.same_outcome) / double(agreement.queries), agreement.accepted,
+        agreement.same_nearest,
+        agreement.accepted ? double(agreement.same_nearest) / double(agreement.accepted) : 0.0);
+    state.counters["search_agreement"] = double(agreement.same_outcome) / double(agreement.queries);
+  }
 
   state.counters["wm"] = static_cast<double>(row.wm_first);
   state.counters["total_ms"] = row.total;
@@ -377,6 +433,8 @@ bool ParseOwnFlags(int* argc, char** argv) {
       o.frames_per_size = std::max(1, std::atoi(v->c_str()));
     } else if (auto v = value("--preset")) {
       o.preset = *v;
+    } else if (a == "--check_search") {
+      o.check_search = true;
     } else if (auto v = value("--trace")) {
       o.trace = *v;
     } else if (auto v = value("--seed")) {
