@@ -147,6 +147,9 @@ struct SearchAgreement {
   size_t same_outcome = 0;
   size_t same_nearest = 0;  // among queries brute force accepts: the same word
   size_t accepted = 0;      // by brute force
+  // The same outcome with other budgets (DescriptorIndexOptions::max_candidates).
+  static constexpr size_t kBudgets[4] = {512, 1024, 2048, 4096};
+  size_t same_outcome_with[4] = {0, 0, 0, 0};
 };
 
 // The one drive every benchmark continues: world, rendered frames and the detector.
@@ -230,6 +233,11 @@ class Drive {
       const int want = outcome(exact);
       ++agreement->queries;
       agreement->same_outcome += outcome(found) == want;
+      for (int b = 0; b < 4; ++b) {
+        agreement->same_outcome_with[b] +=
+            outcome(vocabulary.index().SearchWithBudget(f.descriptors[i], slam::NearestTwo{}, ratio,
+                                                        SearchAgreement::kBudgets[b])) == want;
+      }
       if (want != 0) {
         ++agreement->accepted;
         agreement->same_nearest += found.count > 0 && found.neighbors[0].id == want;
@@ -351,6 +359,12 @@ void BM_SlamFrame(benchmark::State& state) {
         double(agreement.same_outcome) / double(agreement.queries), agreement.accepted,
         agreement.same_nearest,
         agreement.accepted ? double(agreement.same_nearest) / double(agreement.accepted) : 0.0);
+    std::fprintf(stderr, "  outcome as brute force with budget");
+    for (int b = 0; b < 4; ++b) {
+      std::fprintf(stderr, " %zu: %.4f", SearchAgreement::kBudgets[b],
+                   double(agreement.same_outcome_with[b]) / double(agreement.queries));
+    }
+    std::fprintf(stderr, "\n");
     state.counters["search_agreement"] = double(agreement.same_outcome) / double(agreement.queries);
   }
 

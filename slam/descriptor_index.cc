@@ -189,7 +189,7 @@ std::vector<NearestTwo> DescriptorIndex::Search(const std::vector<Descriptor>& q
   Code code;
   for (const Descriptor& q : queries) {
     std::memcpy(code.data(), q.data(), sizeof(code));
-    results.push_back(bounded() ? SearchBounded(code, NearestTwo{}, 0.0f)
+    results.push_back(bounded() ? SearchBounded(code, NearestTwo{}, 0.0f, options_.max_candidates)
                                 : SearchExhaustive(code, NearestTwo{}, &candidates));
   }
   return results;
@@ -199,9 +199,17 @@ NearestTwo DescriptorIndex::Search(const Descriptor& query, const NearestTwo& se
                                    float ratio) const {
   Code code;
   std::memcpy(code.data(), query.data(), sizeof(code));
-  if (bounded()) return SearchBounded(code, seeds, ratio);
+  if (bounded()) return SearchBounded(code, seeds, ratio, options_.max_candidates);
   std::vector<uint32_t> candidates;
   return SearchExhaustive(code, seeds, &candidates);
+}
+
+NearestTwo DescriptorIndex::SearchWithBudget(const Descriptor& query, const NearestTwo& seeds,
+                                             float ratio, size_t max_candidates) const {
+  if (!bounded() || max_candidates == 0) return Search(query, seeds, ratio);
+  Code code;
+  std::memcpy(code.data(), query.data(), sizeof(code));
+  return SearchBounded(code, seeds, ratio, max_candidates);
 }
 
 NearestTwo DescriptorIndex::SearchAll(const Descriptor& query) const {

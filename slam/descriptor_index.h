@@ -15,6 +15,11 @@
 
 namespace evoloop::slam {
 
+namespace descriptor_codes {  // descriptor_codes.h, descriptor_index_bounded.cc
+struct TopTwo;
+struct Scratch;
+}  // namespace descriptor_codes
+
 enum class SearchStrategy {
   kBruteForce,         // exact (RTAB-Map's Kp/NNStrategy 3)
   kMultiIndexHashing,  // approximate; exact within (probe_radius + 1) * 16 - 1 bits
@@ -83,6 +88,10 @@ class DescriptorIndex {
   // The exact two nearest, every stored descriptor scored whatever the strategy: the reference
   // that checks measure the search against (slow: linear in the size).
   NearestTwo SearchAll(const Descriptor& query) const;
+  // Search(query, seeds, ratio) with another candidate budget (> 0; bounded search only), for
+  // measuring what the budget costs in agreement with SearchAll on the same words.
+  NearestTwo SearchWithBudget(const Descriptor& query, const NearestTwo& seeds, float ratio,
+                              size_t max_candidates) const;
 
  private:
   using Code = std::array<uint64_t, 4>;
@@ -107,7 +116,10 @@ class DescriptorIndex {
   void IndexTail();
   NearestTwo SearchExhaustive(const Code& query, const NearestTwo& seeds,
                               std::vector<uint32_t>* candidates) const;
-  NearestTwo SearchBounded(const Code& query, const NearestTwo& seeds, float ratio) const;
+  NearestTwo SearchBounded(const Code& query, const NearestTwo& seeds, float ratio,
+                           size_t max_candidates) const;
+  void ScoreSmallestFirst(const Code& query, descriptor_codes::Scratch* scratch, size_t* budget,
+                          descriptor_codes::TopTwo* top) const;
   bool bounded() const {
     return options_.strategy == SearchStrategy::kMultiIndexHashing && options_.max_candidates > 0;
   }

@@ -8,6 +8,24 @@
 #include "slam/descriptor_index.h"
 
 namespace evoloop::slam {
+namespace descriptor_codes {
+
+// Per-thread marks of the slots one bounded search has scored, so that a slot in several
+// lists costs one distance (and one unit of the budget).
+struct Scratch {
+  std::vector<uint64_t> seen;
+  std::vector<uint32_t> touched;        // words of `seen` that are not zero
+  std::vector<const uint32_t*> probes;  // probed buckets' offsets
+  std::vector<uint32_t> gathered;       // one table's probed slots
+  std::vector<uint32_t> gathered_next;  // and the next table's
+  std::vector<const uint32_t*> lists;   // every probed list's slots, smallest first
+  std::vector<uint32_t> sizes;          // and their sizes
+  std::vector<uint32_t> by_size;        // counting sort: probes of each size
+};
+}  // namespace descriptor_codes
+
+using descriptor_codes::Scratch;
+
 namespace {
 
 using descriptor_codes::Code;
@@ -47,10 +65,11 @@ int DecisionRadius(const TopTwo& top, float ratio) {
   const int a = top.distance[0];
   const int b = top.distance[1];
   if (ratio <= 0.0f) return b;
-  const float limit = ratio * static_cast<float>(b);
   int x = 0;
-  if (static_cast<float>(a) > limit) {
-    // Rejected: only a descriptor within ratio * second can make a nearest that passes.
+  if (static_cast<float>(a) > ratio * static_cast<float>(b)) {
+    // Rejected: a pass needs a new nearest n and a second s with n <= ratio * s, and s <= a
+    // (a stays among the two), so n <= ratio * a.
+    const float limit = ratio * static_cast<float>(a);
     x = limit >= 256.0f ? 256 : static_cast<int>(limit);
     while (x > 0 && static_cast<float>(x) > limit) --x;
     while (x < 256 && static_cast<float>(x + 1) <= limit) ++x;
@@ -80,15 +99,6 @@ bool Certified(const TopTwo& top, const int* scanned, int balls, int probe_radiu
   return radius < 16 * (probe_radius + 1) && balls > radius / (probe_radius + 1);
 }
 
-// Per-thread marks of the slots one bounded search has scored, so that a slot in several
-// lists costs one distance (and one unit of the budget).
-struct Scratch {
-  std::vector<uint64_t> seen;
-  std::vector<uint32_t> touched;        // words of `seen` that are not zero
-  std::vector<const uint32_t*> probes;  // probed buckets' offsets
-  std::vector<uint32_t> gathered;       // one table's probed slots
-  std::vector<uint32_t> gathered_next;  // and the next table's
-};
 thread_local Scratch scratch;
 
 // Scores a list of slots not seen yet; false once the budget is spent. The descriptors are
@@ -166,8 +176,8 @@ void DescriptorIndex::BuildSegment(uint32_t begin, uint32_t end, Segment* segmen
   }
 }
 
-NearestTwo DescriptorIndex::SearchBounded(const Code& query, const NearestTwo& seeds,
-                                          float ratio) const {
+NearestTwo DescriptorIndex::SearchBounded(const Code& query, const NearestTwo& seeds, float ratio,
+                                          size_t max_candidates) const {
   TopTwo top;
   top.Seed(seeds);
   ScanSlots(codes_.data(), ids_.data(), alive_.data(), built_, codes_.size(), query, &top);
@@ -185,7 +195,7 @@ NearestTwo DescriptorIndex::SearchBounded(const Code& query, const NearestTwo& s
       __builtin_prefetch(bucket[k][g]);
     }
   }
-  size_t budget = options_.max_candidates;
+  size_t budget = max_candidates;
   int scanned[kLevels] = {0, 0, 0};
   int own_order[kTables];  // the 16-bit tables, smallest own list first
   for (int t = 0; t < kTables; ++t) own_order[t] = t;
@@ -301,17 +311,11 @@ NearestTwo DescriptorIndex::SearchBounded(const Code& query, const NearestTwo& s
     };
     if (top.slot[1] == UINT32_MAX ||
         DecisionRadius(top, ratio) >= 16 * (options_.probe_radius + 1)) {
-      // No table can certify a radius this large (a query far from every word): all the
-      // buckets, then one scoring pass, as the exhaustive search does (a table's lists are too
-      // short to keep the reads in flight).
-      std::vector<uint32_t>& gathered = marks.gathered;
-      gathered.clear();
-      for (int j = 0; j < kTables; ++j) {
-        locate(j);
-        gather(j, &gathered);
-      }
-      ScoreList(codes_.data(), ids_.data(), alive_.data(), gathered.data(),
-                static_cast<uint32_t>(gathered.size()), nullptr, 0, query, &marks, &budget, &top);
+      // No table can certify a radius this large (a query far from every word): the budget
+      // goes to the smallest lists of all tables first, where a slot is most likely a near
+      // word (a small bucket is a rare substring). Offsets and slots are cache misses: all
+      // fetched before they are read.
+      ScoreSmallestFirst(query, &marks, &budget, &top);
     } else {
       // Table by table in the order of their own lists, so that complete tables certify the
       // outcome sooner: offsets fetched three tables ahead, slots two ahead, and the next
@@ -343,6 +347,68 @@ NearestTwo DescriptorIndex::SearchBounded(const Code& query, const NearestTwo& s
   for (uint32_t w : marks.touched) marks.seen[w] = 0;
   marks.touched.clear();
   return top.Result();
+}
+
+void DescriptorIndex::ScoreSmallestFirst(const Code& query, descriptor_codes::Scratch* scratch,
+                                         size_t* budget, TopTwo* top) const {
+  Scratch& marks = *scratch;
+  const Segment* segments[2] = {&base_, &recent_};
+  std::vector<const uint32_t*>& offsets_of = marks.probes;
+  offsets_of.clear();
+  for (int t = 0; t < kTables; ++t) {
+    const int k = kLevelFirst[kLevels - 1] + t;
+    const uint32_t key = Substring(query, t);
+    for (size_t m = 1; m < masks_.size(); ++m) {
+      for (int g = 0; g < 2; ++g) {
+        const Segment& seg = *segments[g];
+        if (seg.end == seg.begin) continue;
+        const uint32_t* b =
+            seg.offsets.data() + seg.first[k] + Bucket16(key ^ masks_[m], TableBits(k, seg.bits));
+        __builtin_prefetch(b);
+        offsets_of.push_back(b);
+        offsets_of.push_back(seg.entries.data() + static_cast<size_t>(k) * (seg.end - seg.begin));
+      }
+    }
+  }
+  // Sizes, then a counting sort by size (crowded lists skipped, as the exhaustive search does;
+  // without a limit, lists above kClasses - 1 keep their order at the end).
+  constexpr uint32_t kClasses = 65;
+  const uint32_t limit =
+      options_.max_probe_bucket > 0 ? static_cast<uint32_t>(options_.max_probe_bucket) : UINT32_MAX;
+  uint32_t count[kClasses + 1] = {};
+  marks.lists.clear();
+  marks.sizes.clear();
+  for (size_t p = 0; p < offsets_of.size(); p += 2) {
+    const uint32_t* b = offsets_of[p];
+    const uint32_t size = b[1] - b[0];
+    if (size == 0 || size > limit) continue;
+    const uint32_t* list = offsets_of[p + 1] + b[0];
+    __builtin_prefetch(list);
+    marks.lists.push_back(list);
+    marks.sizes.push_back(size);
+    ++count[std::min(size, kClasses - 1) + 1];
+  }
+  for (uint32_t c = 0; c < kClasses; ++c) count[c + 1] += count[c];
+  marks.by_size.resize(marks.lists.size());
+  for (uint32_t i = 0; i < marks.lists.size(); ++i) {
+    marks.by_size[count[std::min(marks.sizes[i], kClasses - 1)]++] = i;
+  }
+  // Gathered in that order a budget's worth at a time (slots seen before cost nothing, so a
+  // chunk may leave budget for the next), and scored in one pass that prefetches across lists.
+  std::vector<uint32_t>& gathered = marks.gathered;
+  size_t next = 0;
+  while (next < marks.by_size.size() && *budget > 0) {
+    gathered.clear();
+    while (next < marks.by_size.size() && gathered.size() < *budget) {
+      const uint32_t i = marks.by_size[next++];
+      gathered.insert(gathered.end(), marks.lists[i], marks.lists[i] + marks.sizes[i]);
+    }
+    if (!ScoreList(codes_.data(), ids_.data(), alive_.data(), gathered.data(),
+                   static_cast<uint32_t>(gathered.size()), nullptr, 0, query, &marks, budget,
+                   top)) {
+      break;
+    }
+  }
 }
 
 }  // namespace evoloop::slam
