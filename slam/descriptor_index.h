@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "slam/binary_descriptor.h"
+#include "slam/huge_page_allocator.h"
 
 namespace evoloop::slam {
 
@@ -106,8 +107,8 @@ class DescriptorIndex {
     uint32_t end = 0;
     int bits = 0;                                // log2 of the buckets per table (16-bit: <= 16)
     std::array<size_t, kSegmentTables> first{};  // where each table's offsets start
-    std::vector<uint32_t> offsets;               // per table: buckets + 1
-    std::vector<uint32_t> entries;               // per table: end - begin slots
+    std::vector<uint32_t, HugePageAllocator<uint32_t>> offsets;  // per table: buckets + 1
+    std::vector<uint32_t, HugePageAllocator<uint32_t>> entries;  // per table: end - begin slots
   };
 
   void Rebuild();
@@ -125,17 +126,17 @@ class DescriptorIndex {
   }
 
   DescriptorIndexOptions options_;
-  std::vector<Code> codes_;     // by slot
-  std::vector<int> ids_;        // by slot
-  std::vector<uint8_t> alive_;  // by slot; 0 once removed
+  std::vector<Code, HugePageAllocator<Code>> codes_;  // by slot (read at random)
+  std::vector<int> ids_;                              // by slot
+  std::vector<uint8_t> alive_;                        // by slot; 0 once removed
   std::unordered_map<int, uint32_t> slot_of_;
   size_t dead_ = 0;              // removed slots not compacted yet
   size_t built_ = 0;             // slots [0, built_) are in the hash tables
   std::vector<uint16_t> masks_;  // probe masks: every 16-bit value with <= probe_radius bits
   // Exhaustive search (max_candidates 0): per table bucket start offsets (kBuckets + 1) and the
   // slots, bucket by bucket.
-  std::vector<uint32_t> offsets_;
-  std::vector<uint32_t> entries_;
+  std::vector<uint32_t, HugePageAllocator<uint32_t>> offsets_;
+  std::vector<uint32_t, HugePageAllocator<uint32_t>> entries_;
   // Bounded search: the slots up to a full build, and those added since (rebuilt alone, so that
   // a build costs what was added rather than the whole index).
   Segment base_;
