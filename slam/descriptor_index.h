@@ -45,9 +45,11 @@ struct DescriptorIndexOptions {
   // stops once no unseen descriptor can change the answer (pigeonhole: a descriptor within d
   // bits shares one of any d + 1 substrings of a level with d < its substring count). Real
   // ORB words crowd round a few patterns, where 16-bit lists hold tens of thousands of near
-  // misses; the longer substrings single out the few true neighbours. docs/benchmarks.md
-  // gives the effect: 99.8 % of ratio-test outcomes equal brute force at 430k words, like the
-  // exhaustive search, in a tenth of the time.
+  // misses; the longer substrings single out the few true neighbours. A query whose answer
+  // is not certain within the budget (most new words: nearest 40+ bits away, beyond what the
+  // tables can certify) keeps the best of the words it scored: approximate. Measured in
+  // docs/slam.md on the pipeline bench's own words: 99.2 % of ratio-test outcomes equal brute
+  // force at 430k words (98.5 % with 1024, 99.6 % with 4096), 99.1 % at 853k.
   size_t max_candidates = 2048;
 };
 
