@@ -12,7 +12,8 @@ target_sources(evoloop_slam PRIVATE
   memory.cc
   neighbors.cc
   parameters.cc
-  transition_model.cc)
+  transition_model.cc
+  transition_regions.cc)
 
 # ICP verification of loop closures on depth clouds (Evoloop/IcpVerification). Only
 # icp_verification.cc includes PCL; it needs registration, normals (features) and k-d trees on

@@ -39,6 +39,8 @@ struct TransitionColumn {
 // below the smallest) are RTAB-Map's; the column arithmetic itself is in double.
 class TransitionModel {
  public:
+  // RTAB-Map rescales a column only when its place part is off by more than this.
+  static constexpr double kNormTolerance = 1e-4;
   static constexpr int kMaxMargin = kPredictionLcSize - 2;  // 16
 
   // Throws std::invalid_argument when a value is outside [0, 1] or not a number.
