@@ -121,7 +121,8 @@ class DescriptorIndex {
                               std::vector<uint32_t>* candidates) const;
   NearestTwo SearchBounded(const Code& query, const NearestTwo& seeds, float ratio,
                            size_t max_candidates) const;
-  void ScoreSmallestFirst(const Code& query, descriptor_codes::Scratch* scratch, size_t* budget,
+  // The probe lists of every 16-bit table, smallest first, until the budget is spent.
+  void ScoreSmallestFirst(const Code& query, descriptor_codes::Scratch* state, size_t* budget,
                           descriptor_codes::TopTwo* top) const;
   bool bounded() const {
     return options_.strategy == SearchStrategy::kMultiIndexHashing && options_.max_candidates > 0;

@@ -349,9 +349,9 @@ NearestTwo DescriptorIndex::SearchBounded(const Code& query, const NearestTwo& s
   return top.Result();
 }
 
-void DescriptorIndex::ScoreSmallestFirst(const Code& query, descriptor_codes::Scratch* scratch,
+void DescriptorIndex::ScoreSmallestFirst(const Code& query, descriptor_codes::Scratch* state,
                                          size_t* budget, TopTwo* top) const {
-  Scratch& marks = *scratch;
+  Scratch& marks = *state;  // the thread's marks, as SearchBounded's
   const Segment* segments[2] = {&base_, &recent_};
   std::vector<const uint32_t*>& offsets_of = marks.probes;
   offsets_of.clear();
