@@ -1,58 +1,13 @@
 #include "slam/descriptor_index.h"
 
-#include <climits>
 #include <cstring>
 #include <stdexcept>
 #include <string>
 
-// The scan loops are built twice on x86-64, with and without the popcount instruction (the
-// Debian baseline lacks it), and the loader picks one: same results, 3-4x faster where present.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define EVOLOOP_POPCOUNT_CLONES __attribute__((target_clones("popcnt", "default")))
-#else
-#define EVOLOOP_POPCOUNT_CLONES
-#endif
+#include "slam/descriptor_codes.h"
 
 namespace evoloop::slam {
-namespace {
-
-using Code = std::array<uint64_t, 4>;
-
-inline int Distance(const Code& a, const Code& b) {
-  return __builtin_popcountll(a[0] ^ b[0]) + __builtin_popcountll(a[1] ^ b[1]) +
-         __builtin_popcountll(a[2] ^ b[2]) + __builtin_popcountll(a[3] ^ b[3]);
-}
-
-inline uint32_t Substring(const Code& code, int table) {
-  return static_cast<uint32_t>(code[table / 4] >> (16 * (table % 4))) & 0xFFFFu;
-}
-
-// The two best (distance, id) pairs seen; a slot offered twice (found through two tables) is
-// counted once.
-struct TopTwo {
-  int distance[2] = {INT_MAX, INT_MAX};
-  int id[2] = {INT_MAX, INT_MAX};
-  uint32_t slot[2] = {UINT32_MAX, UINT32_MAX};
-
-  bool Seen(uint32_t s) const { return s == slot[0] || s == slot[1]; }
-  void Offer(int d, int i, uint32_t s) {
-    if (d > distance[1] || (d == distance[1] && i >= id[1])) return;
-    if (d < distance[0] || (d == distance[0] && i < id[0])) {
-      distance[1] = distance[0], id[1] = id[0], slot[1] = slot[0];
-      distance[0] = d, id[0] = i, slot[0] = s;
-    } else {
-      distance[1] = d, id[1] = i, slot[1] = s;
-    }
-  }
-  NearestTwo Result() const {
-    NearestTwo result;
-    for (int k = 0; k < 2 && slot[k] != UINT32_MAX; ++k) {
-      result.neighbors[k] = {id[k], distance[k]};
-      result.count = k + 1;
-    }
-    return result;
-  }
-};
+namespace descriptor_codes {
 
 EVOLOOP_POPCOUNT_CLONES
 void ScanSlots(const Code* codes, const int* ids, const uint8_t* alive, size_t begin, size_t end,
@@ -63,6 +18,16 @@ void ScanSlots(const Code* codes, const int* ids, const uint8_t* alive, size_t b
     top->Offer(d, ids[s], static_cast<uint32_t>(s));
   }
 }
+
+}  // namespace descriptor_codes
+
+using descriptor_codes::Code;
+using descriptor_codes::Distance;
+using descriptor_codes::ScanSlots;
+using descriptor_codes::Substring;
+using descriptor_codes::TopTwo;
+
+namespace {
 
 // The hash-table candidates of one query. Gathering them first lets the scoring loop prefetch
 // descriptors ahead: at hundreds of thousands of words each one is a cache miss.
@@ -144,7 +109,12 @@ void DescriptorIndex::Add(int id, const Descriptor& descriptor) {
   const size_t unindexed = codes_.size() - built_;
   size_t limit = built_ / 4 > 1024 ? built_ / 4 : 1024;
   if (limit > options_.max_unindexed) limit = options_.max_unindexed;
-  if (unindexed > limit) Rebuild();
+  if (unindexed <= limit) return;
+  if (bounded()) {
+    IndexTail();
+  } else {
+    Rebuild();
+  }
 }
 
 bool DescriptorIndex::Remove(int id) {
@@ -178,11 +148,20 @@ void DescriptorIndex::Compact() {
   alive_.resize(out);
   dead_ = 0;
   built_ = 0;
+  base_ = Segment{};
+  recent_ = Segment{};
 }
 
 void DescriptorIndex::Rebuild() {
   Compact();
   const size_t n = codes_.size();
+  if (bounded()) {
+    BuildSegment(0, static_cast<uint32_t>(n), &base_);
+    recent_ = Segment{};
+    recent_.begin = recent_.end = static_cast<uint32_t>(n);
+    built_ = n;
+    return;
+  }
   offsets_.assign(kTables * (kBuckets + 1), 0);
   entries_.resize(kTables * n);
   for (int t = 0; t < kTables; ++t) {
@@ -200,23 +179,51 @@ void DescriptorIndex::Rebuild() {
 }
 
 NearestTwo DescriptorIndex::Search(const Descriptor& query) const {
-  std::vector<uint32_t> candidates;
-  return Search(query, &candidates);
+  return Search(query, NearestTwo{}, 0.0f);
 }
 
 std::vector<NearestTwo> DescriptorIndex::Search(const std::vector<Descriptor>& queries) const {
   std::vector<NearestTwo> results;
   results.reserve(queries.size());
   std::vector<uint32_t> candidates;
-  for (const Descriptor& q : queries) results.push_back(Search(q, &candidates));
+  Code code;
+  for (const Descriptor& q : queries) {
+    std::memcpy(code.data(), q.data(), sizeof(code));
+    results.push_back(bounded() ? SearchBounded(code, NearestTwo{}, 0.0f, options_.max_candidates)
+                                : SearchExhaustive(code, NearestTwo{}, &candidates));
+  }
   return results;
 }
 
-NearestTwo DescriptorIndex::Search(const Descriptor& query,
-                                   std::vector<uint32_t>* candidates) const {
+NearestTwo DescriptorIndex::Search(const Descriptor& query, const NearestTwo& seeds,
+                                   float ratio) const {
+  Code code;
+  std::memcpy(code.data(), query.data(), sizeof(code));
+  if (bounded()) return SearchBounded(code, seeds, ratio, options_.max_candidates);
+  std::vector<uint32_t> candidates;
+  return SearchExhaustive(code, seeds, &candidates);
+}
+
+NearestTwo DescriptorIndex::SearchWithBudget(const Descriptor& query, const NearestTwo& seeds,
+                                             float ratio, size_t max_candidates) const {
+  if (!bounded() || max_candidates == 0) return Search(query, seeds, ratio);
+  Code code;
+  std::memcpy(code.data(), query.data(), sizeof(code));
+  return SearchBounded(code, seeds, ratio, max_candidates);
+}
+
+NearestTwo DescriptorIndex::SearchAll(const Descriptor& query) const {
   Code code;
   std::memcpy(code.data(), query.data(), sizeof(code));
   TopTwo top;
+  ScanSlots(codes_.data(), ids_.data(), alive_.data(), 0, codes_.size(), code, &top);
+  return top.Result();
+}
+
+NearestTwo DescriptorIndex::SearchExhaustive(const Code& code, const NearestTwo& seeds,
+                                             std::vector<uint32_t>* candidates) const {
+  TopTwo top;
+  top.Seed(seeds);
   size_t linear_from = 0;
   if (options_.strategy == SearchStrategy::kMultiIndexHashing && built_ > 0) {
     GatherCandidates(offsets_.data(), entries_.data(), built_, masks_.data(), masks_.size(),

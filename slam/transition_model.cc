@@ -9,9 +9,6 @@
 namespace evoloop::slam {
 namespace {
 
-// RTAB-Map rescales a column only when its place part is off by more than this.
-constexpr double kNormTolerance = 1e-4;
-
 [[noreturn]] void Invalid(const std::string& message) {
   throw std::invalid_argument("Bayes filter: " + message);
 }
@@ -92,7 +89,9 @@ double TransitionModel::NormalizeColumn(TransitionColumn::Entry* entries, int co
     sum += others * std::max(0, place_count - count);
   }
   const double max_norm = 1.0 - values_[0];
-  if ((sum < max_norm - kNormTolerance || sum > max_norm + kNormTolerance) && sum > 0.0) {
+  if ((sum < max_norm - TransitionModel::kNormTolerance ||
+       sum > max_norm + TransitionModel::kNormTolerance) &&
+      sum > 0.0) {
     const double scale = max_norm / sum;
     for (int i = 0; i < count; ++i) {
       const double p = entries[i].p * scale;
@@ -126,30 +125,64 @@ void TransitionMatrix::Build(const TransitionModel& model, const std::vector<int
   }
   const int n = static_cast<int>(ids.size()) - 1;
   row_of_slot_.assign(graph.slot_count(), -1);
-  slot_of_row_.assign(n + 1, -1);
+  // A state of the last build keeps its slot (checked in the graph's array): the hash lookup
+  // of every id is a cache miss.
+  std::vector<int>& slots = scratch_slots_;
+  slots.assign(n + 1, -1);
+  size_t j = 0;
   for (int k = 1; k <= n; ++k) {
     if (ids[k] <= ids[k - 1] || ids[k] <= 0) Invalid("place ids must be positive and ascending");
-    const int slot = graph.SlotOf(ids[k]);
+    while (j < ids_.size() && ids_[j] < ids[k]) ++j;
+    int slot = -1;
+    if (j < ids_.size() && ids_[j] == ids[k] && j < slot_of_row_.size()) {
+      slot = slot_of_row_[j];
+      if (slot < 0 || slot >= graph.slot_count() || graph.node(slot).id != ids[k]) slot = -1;
+    }
+    if (slot < 0) slot = graph.SlotOf(ids[k]);
     if (slot < 0) Invalid("place " + std::to_string(ids[k]) + " is not in the graph");
     if (graph.node(slot).in_stm) Invalid("place " + std::to_string(ids[k]) + " is in STM");
     if (graph.node(slot).intermediate) {
       Invalid("place " + std::to_string(ids[k]) + " is an intermediate node");
     }
     row_of_slot_[slot] = k;
-    slot_of_row_[k] = slot;
+    slots[k] = slot;
   }
+  slot_of_row_.swap(slots);
   ids_ = ids;
+
+  TransitionColumn column;
+  model.VirtualPlaceColumn(n, &column);
+  vp_vp_ = column.virtual_place;
+  vp_others_ = column.others;
+  place_vp_ = model.value(0);
+  if (graph.intermediate_count() > 0) {
+    by_columns_ = true;
+    graph_uid_ = 0;  // the regions are not kept up to date meanwhile
+    BuildColumns(model, graph, search);
+    return;
+  }
+  by_columns_ = false;
+  followed_ = graph_uid_ == graph.uid() && FollowChanges(graph, search) && UpdateStates();
+  if (!followed_) {
+    BuildRegions(graph, search);
+    UpdateStates();
+  }
+  graph_uid_ = graph.uid();
+  graph_changes_ = graph.change_count();
+  NormalizeColumns(model);
+}
+
+void TransitionMatrix::BuildColumns(const TransitionModel& model, const NodeGraph& graph,
+                                    NeighborSearch* search) {
+  const int n = static_cast<int>(ids_.size()) - 1;
   virtual_place_.assign(n + 1, 0.0);
   others_.assign(n + 1, 0.0);
   spans_.assign(n + 1, Span{});
   entries_.clear();
   done_.assign(n + 1, 0);
-
-  model.VirtualPlaceColumn(n, &column_);
-  virtual_place_[0] = column_.virtual_place;
-  others_[0] = column_.others;
+  virtual_place_[0] = vp_vp_;
+  others_[0] = vp_others_;
   done_[0] = 1;
-  const double virtual_place_row = model.value(0);
   for (int k = 1; k <= n; ++k) {
     if (done_[k]) continue;
     group_.clear();
@@ -176,7 +209,7 @@ void TransitionMatrix::Build(const TransitionModel& model, const std::vector<int
       const int begin = static_cast<int>(entries_.size());
       entries_.insert(entries_.end(), raw_.begin(), raw_.end());
       others_[col] = model.NormalizeColumn(entries_.data() + begin, count, self_index, n);
-      virtual_place_[col] = virtual_place_row;
+      virtual_place_[col] = place_vp_;
       spans_[col] = {begin, count};
       done_[col] = 1;
     }
@@ -186,20 +219,63 @@ void TransitionMatrix::Build(const TransitionModel& model, const std::vector<int
 void TransitionMatrix::Multiply(const std::vector<double>& x, std::vector<double>* y) const {
   const size_t size = ids_.size();
   y->assign(size, 0.0);
-  // Every place row gets each column's `others`; listed rows get their difference on top.
-  double others = 0.0;
-  for (size_t c = 0; c < size; ++c) {
-    const double xc = x[c];
-    if (xc == 0.0) continue;
-    (*y)[0] += virtual_place_[c] * xc;
-    const double background = others_[c];
-    others += background * xc;
-    const Span span = spans_[c];
-    for (int i = span.begin; i < span.begin + span.count; ++i) {
-      (*y)[entries_[i].row] += (entries_[i].p - background) * xc;
+  if (by_columns_) {
+    // Every place row gets each column's `others`; listed rows get their difference on top.
+    double others = 0.0;
+    for (size_t c = 0; c < size; ++c) {
+      const double xc = x[c];
+      if (xc == 0.0) continue;
+      (*y)[0] += virtual_place_[c] * xc;
+      const double background = others_[c];
+      others += background * xc;
+      const Span span = spans_[c];
+      for (int i = span.begin; i < span.begin + span.count; ++i) {
+        (*y)[entries_[i].row] += (entries_[i].p - background) * xc;
+      }
     }
+    for (size_t r = 1; r < size; ++r) (*y)[r] += others;
+    return;
   }
-  for (size_t r = 1; r < size; ++r) (*y)[r] += others;
+  // Each column's weight at each margin, then every row gathers its region's (the other
+  // nodes of a region, STM and removed ones, weigh 0).
+  weights_.assign(nodes_.size() * kLevels, 0.0);
+  double vp_row = vp_vp_ * x[0];
+  double others = vp_others_ * x[0];
+  for (size_t k = 1; k < size; ++k) {
+    const double xc = x[k];
+    if (xc == 0.0) continue;
+    const int tid = tid_of_row_[k];
+    vp_row += place_vp_ * xc;
+    const double background = background_[tid];
+    others += background * xc;
+    const double* level = level_.data() + static_cast<size_t>(tid) * kLevels;
+    double* weight = weights_.data() + static_cast<size_t>(tid) * kLevels;
+    for (int m = 0; m < kLevels; ++m) weight[m] = (level[m] - background) * xc;
+  }
+  (*y)[0] = vp_row;
+  const double* weights = weights_.data();
+  for (size_t k = 1; k < size; ++k) {
+    const int tid = tid_of_row_[k];
+    const uint32_t* region = nodes_[tid].region.data();
+    const size_t count = nodes_[tid].region.size();
+    // Eight sums: one would wait on each addition (a region holds hundreds of entries).
+    double sum[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    size_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+      for (int j = 0; j < 8; ++j) sum[j] += weights[region[i + j]];
+    }
+    for (; i < count; ++i) sum[0] += weights[region[i]];
+    const double total =
+        ((sum[0] + sum[1]) + (sum[2] + sum[3])) + ((sum[4] + sum[5]) + (sum[6] + sum[7]));
+    (*y)[k] = total + (self_[tid] - level_[static_cast<size_t>(tid) * kLevels]) * x[k] + others;
+  }
+}
+
+size_t TransitionMatrix::region_entries() const {
+  if (by_columns_) return entries_.size();
+  size_t total = 0;
+  for (size_t k = 1; k < tid_of_row_.size(); ++k) total += nodes_[tid_of_row_[k]].region.size();
+  return total;
 }
 
 int TransitionMatrix::IndexOf(int id) const {
@@ -211,23 +287,55 @@ double TransitionMatrix::At(int row_id, int col_id) const {
   const int row = IndexOf(row_id);
   const int col = IndexOf(col_id);
   if (row < 0 || col < 0) return 0.0;
-  if (row == 0) return virtual_place_[col];
-  const Span span = spans_[col];
-  for (int i = span.begin; i < span.begin + span.count; ++i) {
-    if (entries_[i].row == row) return entries_[i].p;
+  if (by_columns_) {
+    if (row == 0) return virtual_place_[col];
+    const Span span = spans_[col];
+    for (int i = span.begin; i < span.begin + span.count; ++i) {
+      if (entries_[i].row == row) return entries_[i].p;
+    }
+    return others_[col];
   }
-  return others_[col];
+  if (col == 0) return row == 0 ? vp_vp_ : vp_others_;
+  if (row == 0) return place_vp_;
+  const int tid = tid_of_row_[col];
+  const int other = tid_of_row_[row];
+  if (other == tid) return self_[tid];
+  for (uint32_t entry : nodes_[tid].region) {
+    if (static_cast<int>(entry / kLevels) == other) {
+      return level_[static_cast<size_t>(tid) * kLevels + entry % kLevels];
+    }
+  }
+  return background_[tid];
 }
 
 TransitionColumn TransitionMatrix::Column(int col_id) const {
   TransitionColumn column;
   const int col = IndexOf(col_id);
   if (col < 0) return column;
-  column.virtual_place = virtual_place_[col];
-  column.others = others_[col];
-  const Span span = spans_[col];
-  for (int i = span.begin; i < span.begin + span.count; ++i) {
-    column.entries.push_back({ids_[entries_[i].row], entries_[i].p});
+  if (by_columns_) {
+    column.virtual_place = virtual_place_[col];
+    column.others = others_[col];
+    const Span span = spans_[col];
+    for (int i = span.begin; i < span.begin + span.count; ++i) {
+      column.entries.push_back({ids_[entries_[i].row], entries_[i].p});
+    }
+    return column;
+  }
+  if (col == 0) {
+    column.virtual_place = vp_vp_;
+    column.others = vp_others_;
+    return column;
+  }
+  const int tid = tid_of_row_[col];
+  column.virtual_place = place_vp_;
+  column.others = background_[tid];
+  for (uint32_t entry : nodes_[tid].region) {
+    const int other = static_cast<int>(entry / kLevels);
+    if (!nodes_[other].state) continue;
+    const int row = row_of_slot_[nodes_[other].slot];
+    column.entries.push_back(
+        {ids_[row],
+         other == tid ? self_[tid] : level_[static_cast<size_t>(tid) * kLevels + entry % kLevels]});
   }
   return column;
 }
