@@ -9,3 +9,6 @@ endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/slam.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/vision.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/slam_pipeline.cmake)
+
+# Fast DDS transport: RGB-D frames between two processes (bench/dds_bench.sh runs it).
+include(${CMAKE_CURRENT_SOURCE_DIR}/dds.cmake)
