@@ -1,5 +1,6 @@
 #include "bench/dds_bench_stream.h"
 
+#include <algorithm>
 #include <numeric>
 
 #include "bench/dds_bench_stats.h"
@@ -67,8 +68,14 @@ bool FrameSender::Send(int64_t stamp_ns) {
 }
 
 bool FrameSender::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
+  // One deadline for all streams, so that a dead link costs the timeout once, not per stream.
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
   bool ok = true;
-  for (Stream& stream : streams_) ok = stream.writer->WaitForAcknowledgments(timeout) && ok;
+  for (Stream& stream : streams_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    ok = stream.writer->WaitForAcknowledgments(std::max(left, std::chrono::milliseconds(0))) && ok;
+  }
   return ok;
 }
 
