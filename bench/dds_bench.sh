@@ -6,21 +6,22 @@
 #      both reliable keep-all over UDP loopback (and Fast DDS over shared memory, and with the
 #      camera QoS, for reference);
 #   3. the RGB-D stream across two network namespaces joined by a veth pair (UDP): a clean link,
-#      packet loss (nftables; this kernel has no netem) and a rate limit (tbf). Needs root.
+#      packet loss (nftables; this kernel has no netem), the same loss with the kernel's IP
+#      reassembly limits raised, and a rate limit (tbf). Needs root.
 # Every one-host run happens in a private network namespace with loopback only (and a private
 # /dev/shm), through tests/isolated.sh, so nothing leaves the machine and no other DDS
 # participant on the host disturbs it. Prints one markdown table.
 # usage: bench/dds_bench.sh [--bin DIR] [--duration S] [--max-duration S] [--repeat N]
-#                           [--loss PCT] [--rate-limit RATE] [--skip-netns]
+#                           [--loss PCT] [--rate-limit RATE] [--parts 123]
 #   --bin: where evoloop_dds_bench is ($EVOLOOP_BIN, else build/bin); --duration: s of each
 #   stream run (60); --max-duration: s of each maximum-rate run (15); --repeat: runs of every
 #   measurement (2); --loss: % of packets dropped each way in part 3 (1); --rate-limit: tbf
-#   rate in part 3 (500mbit, empty to skip).
+#   rate in part 3 (500mbit, empty to skip); --parts: which of the three parts to run (123).
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 repo=$(dirname "$here")
 bin=${EVOLOOP_BIN:-$repo/build/bin}
-duration=60 max_duration=15 repeat=2 loss=1 rate_limit=500mbit skip_netns=0
+duration=60 max_duration=15 repeat=2 loss=1 rate_limit=500mbit parts=123
 while [ $# -gt 0 ]; do
   case $1 in
     --bin) bin=$2; shift 2 ;;
@@ -29,7 +30,7 @@ while [ $# -gt 0 ]; do
     --repeat) repeat=$2; shift 2 ;;
     --loss) loss=$2; shift 2 ;;
     --rate-limit) rate_limit=$2; shift 2 ;;
-    --skip-netns) skip_netns=1; shift ;;
+    --parts) parts=$2; shift 2 ;;
     -h|--help) sed -n '2,/^set -uo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "dds_bench: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -47,13 +48,16 @@ tmp=$(mktemp -d)
 rows=$tmp/rows
 : >"$rows"
 sensor_ns=evoloop-bench-sensor-$$ slam_ns=evoloop-bench-slam-$$
-cleanup() {
+remove_hosts() {
   for ns in "$sensor_ns" "$slam_ns"; do
     if ip netns list 2>/dev/null | grep -qw "$ns"; then
       for p in $(ip netns pids "$ns" 2>/dev/null); do kill -9 "$p" 2>/dev/null || true; done
       ip netns del "$ns" 2>/dev/null || true
     fi
   done
+}
+cleanup() {
+  remove_hosts
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -67,7 +71,7 @@ row() { local IFS=$'\t'; echo "$*" >>"$rows"; }
 
 # Adds the row of one Fast DDS pub/sub pair from their two result lines.
 fastdds_row() {  # fastdds_row PART SETUP RUN OUTPUT
-  local pub sub sent frames
+  local pub sub sent frames rate
   pub=$(grep 'dds_bench pub:' <<<"$4")
   sub=$(grep 'dds_bench sub:' <<<"$4")
   if [ -z "$pub" ] || [ -z "$sub" ]; then
@@ -78,7 +82,9 @@ fastdds_row() {  # fastdds_row PART SETUP RUN OUTPUT
   fi
   sent=$(kv sent "$pub")
   frames=$(kv frames "$sub")
-  row "$1" "$2" "$3" "$sent" "$frames" $((sent - frames)) "$(kv rate_hz "$sub")" \
+  rate=$(kv rate_hz "$sub")
+  [ "$frames" -lt 10 ] && rate=-  # a few frames in a burst make no rate
+  row "$1" "$2" "$3" "$sent" "$frames" $((sent - frames)) "$rate" \
     "$(kv latency_median_ms "$sub")" "$(kv latency_p99_ms "$sub")" "$(kv cpu_pct "$pub")" \
     "$(kv cpu_pct "$sub")"
 }
@@ -164,17 +170,14 @@ make_hosts() {
 # lossy Wi-Fi link. (An input-hook rule, as in tests/two_hosts, sees reassembled datagrams.)
 # "lossfrag" adds the kernel tuning of docs/deployment.md: incomplete datagrams are given up
 # after 3 s instead of 30 s, and may hold 128 MB instead of 4 MB.
-shape() {  # shape: applies $shape_kind (clean, loss, lossfrag or rate) to both ends of the link
+shape() {  # shape: applies $shape_kind (clean, loss, lossfrag or rate) to both ends of new hosts
   local side permille
   permille=$(awk -v p="$loss" 'BEGIN { printf "%d", p * 10 + 0.5 }')
   for side in "$sensor_ns vbs$$" "$slam_ns vbl$$"; do
     set -- $side
-    ip netns exec "$1" nft delete table netdev dds_bench 2>/dev/null
-    tc -n "$1" qdisc del dev "$2" root 2>/dev/null
     if [ "$shape_kind" = lossfrag ]; then
-      ip netns exec "$1" sysctl -q -w net.ipv4.ipfrag_time=3 net.ipv4.ipfrag_high_thresh=134217728
-    else
-      ip netns exec "$1" sysctl -q -w net.ipv4.ipfrag_high_thresh=4194304 net.ipv4.ipfrag_time=30
+      ip netns exec "$1" sysctl -q -w net.ipv4.ipfrag_time=3 net.ipv4.ipfrag_high_thresh=134217728 ||
+        return 1
     fi
     case $shape_kind in
       loss|lossfrag)
@@ -190,9 +193,16 @@ shape() {  # shape: applies $shape_kind (clean, loss, lossfrag or rate) to both 
   done
 }
 
+# Fresh hosts for every run: fragments that a lossy run left in the kernel's reassembly queue
+# (held up to ipfrag_time) would otherwise cost the next run frames.
 stream_two_hosts() {  # stream_two_hosts LINK_KIND LABEL RUN
   shape_kind=$1
-  shape || { log "cannot shape the link ($1)"; row stream "two hosts, $2" "$3" - - - - - - - -; return; }
+  if ! make_hosts || ! shape; then
+    log "cannot make or shape the two hosts ($2)"
+    row stream "two hosts, $2" "$3" - - - - - - - -
+    remove_hosts
+    return
+  fi
   log "3. RGB-D stream, two hosts, $2, run $3 ($duration s)"
   local common="--transport udp --payload rgbd --qos camera" out
   out=$(
@@ -205,33 +215,35 @@ stream_two_hosts() {  # stream_two_hosts LINK_KIND LABEL RUN
     wait $sub
   )
   fastdds_row stream "two hosts, $2" "$3" "$out"
-  shape_kind=clean
-  shape
+  remove_hosts
 }
 
 load() { cut -d' ' -f1-3 /proc/loadavg; }
 start_load=$(load)
 for run in $(seq 1 "$repeat"); do
-  stream_one_host shm "$run"
-  stream_one_host udp "$run"
-  max_fastdds udp keepall "$run"
-  if [ "$have_ddsperf" = 1 ]; then
-    max_ddsperf "$run" "ddsperf UDP keepall"
-    max_ddsperf "$run" "ddsperf UDP keepall tuned" "$here/cyclonedds_udp_tuned.xml"
+  if [[ $parts == *1* ]]; then
+    stream_one_host shm "$run"
+    stream_one_host udp "$run"
   fi
-  max_fastdds shm keepall "$run"
-  max_fastdds udp camera "$run"
-  max_fastdds shm camera "$run"
+  if [[ $parts == *2* ]]; then
+    max_fastdds udp keepall "$run"
+    if [ "$have_ddsperf" = 1 ]; then
+      max_ddsperf "$run" "ddsperf UDP keepall"
+      max_ddsperf "$run" "ddsperf UDP keepall tuned" "$here/cyclonedds_udp_tuned.xml"
+    fi
+    max_fastdds shm keepall "$run"
+    max_fastdds udp camera "$run"
+    max_fastdds shm camera "$run"
+  fi
 done
-[ "$have_ddsperf" = 1 ] || log "ddsperf not found (Cyclone DDS tools): no ddsperf rows"
+[[ $parts != *2* ]] || [ "$have_ddsperf" = 1 ] ||
+  log "ddsperf not found (Cyclone DDS tools): no ddsperf rows"
 
-if [ "$skip_netns" = 1 ]; then
-  log "3. two hosts: skipped (--skip-netns)"
+if [[ $parts != *3* ]]; then
+  :
 elif [ "$(id -u)" -ne 0 ]; then
   log "3. two hosts: REFUSED: creating network namespaces and veth pairs needs root;" \
     "the one-host parts ran. Run again as root for the two-host part."
-elif ! make_hosts; then
-  log "3. two hosts: could not create the namespaces and veth pair; skipped"
 else
   for run in $(seq 1 "$repeat"); do
     stream_two_hosts clean "clean veth" "$run"
