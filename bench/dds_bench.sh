@@ -7,7 +7,8 @@
 #      camera QoS, for reference);
 #   3. the RGB-D stream across two network namespaces joined by a veth pair (UDP): a clean link,
 #      packet loss (nftables; this kernel has no netem), the same loss with the kernel's IP
-#      reassembly limits raised, and a rate limit (tbf). Needs root.
+#      reassembly limits raised, 100 ms +- 20 ms latency each way (evoloop-netdelay, an NFQUEUE
+#      delay line), that latency with the tuned loss, and a rate limit (tbf). Needs root.
 # Every one-host run happens in a private network namespace with loopback only (and a private
 # /dev/shm), through tests/isolated.sh, so nothing leaves the machine and no other DDS
 # participant on the host disturbs it. Prints one markdown table.
@@ -170,17 +171,25 @@ make_hosts() {
 # lossy Wi-Fi link. (An input-hook rule, as in tests/two_hosts, sees reassembled datagrams.)
 # "lossfrag" adds the kernel tuning of docs/deployment.md: incomplete datagrams are given up
 # after 3 s instead of 30 s, and may hold 128 MB instead of 4 MB.
-shape() {  # shape: applies $shape_kind (clean, loss, lossfrag or rate) to both ends of new hosts
+# "delay" holds every packet leaving over the veth for 100 +- 20 ms (what netem delay 100ms 20ms
+# would do; tests/two_hosts/netdelay.cc); "wifi" is that delay with the tuned loss.
+shape() {  # shape: applies $shape_kind (clean, loss, lossfrag, delay, wifi, rate) to new hosts
   local side permille
   permille=$(awk -v p="$loss" 'BEGIN { printf "%d", p * 10 + 0.5 }')
   for side in "$sensor_ns vbs$$" "$slam_ns vbl$$"; do
     set -- $side
-    if [ "$shape_kind" = lossfrag ]; then
+    if [ "$shape_kind" = delay ] || [ "$shape_kind" = wifi ]; then
+      ip netns exec "$1" iptables-nft -t mangle -A POSTROUTING -o "$2" -j NFQUEUE --queue-num 7 \
+        --queue-bypass || return 1
+      ip netns exec "$1" "$bin/evoloop-netdelay" --queue 7 --delay-ms 100 --jitter-ms 20 \
+        2>/dev/null &
+    fi
+    if [ "$shape_kind" = lossfrag ] || [ "$shape_kind" = wifi ]; then
       ip netns exec "$1" sysctl -q -w net.ipv4.ipfrag_time=3 net.ipv4.ipfrag_high_thresh=134217728 ||
         return 1
     fi
     case $shape_kind in
-      loss|lossfrag)
+      loss|lossfrag|wifi)
         ip netns exec "$1" nft add table netdev dds_bench &&
           ip netns exec "$1" nft add chain netdev dds_bench in \
             "{ type filter hook ingress device $2 priority 0; }" &&
@@ -249,6 +258,8 @@ else
     stream_two_hosts clean "clean veth" "$run"
     stream_two_hosts loss "${loss} % packet loss each way (nftables)" "$run"
     stream_two_hosts lossfrag "${loss} % packet loss, ipfrag tuned" "$run"
+    stream_two_hosts delay "100 +- 20 ms each way (evoloop-netdelay)" "$run"
+    stream_two_hosts wifi "100 +- 20 ms and ${loss} % loss each way, ipfrag tuned" "$run"
     [ -n "$rate_limit" ] && stream_two_hosts rate "${rate_limit} each way (tbf)" "$run"
   done
 fi

@@ -134,6 +134,8 @@ Answers ReplayIntoSlam(const fs::path& bag) {
        },
        {}});
   Process slam("evoloop-slam", {"--log-level", "warn"});
+  // The answers are volatile: read from the first one on.
+  EXPECT_TRUE(reader.WaitForWriters(1, evoloop::testing::kDiscoveryTimeout));
   Process play("evoloop-bag", {"play", bag.string(), "--lockstep", "rt/slam/info", "--topics",
                                "rt/camera/rgb/image_raw", "rt/camera/depth/image_raw",
                                "rt/camera/rgb/camera_info", "rt/odom", "--log-level", "warn"});
