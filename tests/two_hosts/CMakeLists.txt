@@ -14,3 +14,7 @@ evoloop_add_dds_test(NAME ga_two_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ga_tw
 evoloop_add_dds_test(NAME security_ga_two_hosts
                      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ga_two_hosts.sh --secure ${PROJECT_SOURCE_DIR}
                      TIMEOUT 600)
+# The clean run again with discovery by unicast peers only (no multicast crosses the link).
+evoloop_add_dds_test(NAME ga_two_hosts_unicast
+                     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ga_two_hosts.sh --unicast ${PROJECT_SOURCE_DIR}
+                     TIMEOUT 600)

@@ -11,7 +11,9 @@
 # Each run must complete with the same evaluations as the reference: none lost, none twice.
 # With --secure: every participant with DDS-Security (launch_scripts/make-certs, each its own
 # role), the clean run only: a whole GA run authenticated and encrypted end to end.
-# usage: ga_two_hosts.sh [--secure SOURCE_DIR]
+# With --unicast: discovery by unicast peers only (launch_scripts/profiles/unicast_peers.xml,
+# each host listing the other), multicast dropped on the link, the clean run only.
+# usage: ga_two_hosts.sh [--secure SOURCE_DIR | --unicast SOURCE_DIR]
 # Needs root (CI runs as root); elsewhere it skips with a message. Run by ctest inside
 # tests/isolated.sh, so the namespaces and mounts made here vanish with the test.
 set -euo pipefail
@@ -22,9 +24,20 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 tmp=$(mktemp -d)
 secure=()
+unicast=0
 if [ "${1:-}" = --secure ]; then
   "${2:?--secure needs the source folder}/launch_scripts/make-certs" --out "$tmp/certs" >/dev/null
   secure=(--secure "$tmp/certs")
+elif [ "${1:-}" = --unicast ]; then
+  # Each host's copy of the profile lists the other host, as docs/deployment.md says to.
+  profile=${2:?--unicast needs the source folder}/launch_scripts/profiles/unicast_peers.xml
+  for side in "robot 10.77.0.2" "station 10.77.0.1"; do
+    set -- $side
+    sed "s|<!-- <locator><udpv4><address>ROBOT_OR_WORKSTATION_ADDRESS</address></udpv4></locator> -->|<locator><udpv4><address>$2</address></udpv4></locator>|" \
+      "$profile" >"$tmp/$1.xml"
+    grep -q "<address>$2</address>" "$tmp/$1.xml" || { echo "ga_two_hosts: FAIL: $profile has no peer placeholder" >&2; exit 1; }
+  done
+  unicast=1
 fi
 robot=evoloop-robot-$$ station=evoloop-station-$$
 pids=()
@@ -58,8 +71,21 @@ done
 # exec execs it), so that kill reaches it.
 on_robot=(ip netns exec "$robot")
 on_station=(ip netns exec "$station")
+robot_dds=(--transport udp)
+station_dds=(--transport udp)
+if [ "$unicast" = 1 ]; then
+  # No multicast crosses the link: whatever discovery works here is the peers lists'.
+  for side in "$robot vr" "$station vs"; do
+    set -- $side
+    ip netns exec "$1" nft add table inet nomulticast
+    ip netns exec "$1" nft add chain inet nomulticast in '{ type filter hook input priority 0; }'
+    ip netns exec "$1" nft add rule inet nomulticast in iifname "$2" ip daddr 224.0.0.0/4 counter drop
+  done
+  robot_dds=(--profile "$tmp/robot.xml")
+  station_dds=(--profile "$tmp/station.xml")
+fi
 start_slam() {
-  "${on_robot[@]}" "$bin/evoloop-slam" --robot-id r1 --lockstep --backend sim --transport udp \
+  "${on_robot[@]}" "$bin/evoloop-slam" --robot-id r1 --lockstep --backend sim "${robot_dds[@]}" \
     --log-level warn "${secure[@]}" &
   slam_pid=$!
   pids+=($slam_pid)
@@ -67,11 +93,11 @@ start_slam() {
 # UDP on the robot too: a peer killed with SIGKILL can leave a Fast DDS 2.9 shared-memory port
 # locked and wedge the camera's writes to it (seen once here: the restarted SLAM never got a
 # frame); over UDP a dead peer is only a peer that stops answering.
-"${on_robot[@]}" "$bin/evoloop-base" --robot-id r1 --time sim --transport udp --log-level warn \
+"${on_robot[@]}" "$bin/evoloop-base" --robot-id r1 --time sim "${robot_dds[@]}" --log-level warn \
   "${secure[@]}" &
 pids+=($!)
 "${on_robot[@]}" "$bin/evoloop-sensor" --backend sim --time lockstep --rate 1 --preset lab \
-  --seed 7 --transport udp --log-level warn "${secure[@]}" & pids+=($!)
+  --seed 7 "${robot_dds[@]}" --log-level warn "${secure[@]}" & pids+=($!)
 start_slam
 
 cat >"$tmp/ga.yaml" <<'EOF'
@@ -81,7 +107,7 @@ evaluation: {timeout_s: 60, max_attempts: 5}
 EOF
 evolve() {  # evolve NAME: a GA run from the workstation, UDP only (the link, not shared memory)
   local start=$SECONDS rc=0
-  "${on_station[@]}" "$bin/evoloop-ga" evolve --out "$tmp/$1" --config "$tmp/ga.yaml" --transport udp \
+  "${on_station[@]}" "$bin/evoloop-ga" evolve --out "$tmp/$1" --config "$tmp/ga.yaml" "${station_dds[@]}" \
     --wait-for-robots 60 --log-level warn "${secure[@]}" || rc=$?
   echo "ga_two_hosts:    $1 run: $((SECONDS - start)) s (information, never asserted)"
   return "$rc"
@@ -102,6 +128,11 @@ evolve clean || fail "the clean run failed"
 [ "$(logged clean)" -eq 6 ] || fail "clean run: $(logged clean) evaluations logged, want 6"
 if [ ${#secure[@]} -gt 0 ]; then
   echo "ga_two_hosts: a secure GA run gave its 6 evaluations"
+  exit 0
+fi
+if [ "$unicast" = 1 ]; then
+  dropped=$(ip netns exec "$robot" nft list chain inet nomulticast in | grep -o 'packets [0-9]*' | cut -d' ' -f2)
+  echo "ga_two_hosts: a GA run with unicast peers only gave its 6 evaluations ($dropped multicast packets dropped at the robot)"
   exit 0
 fi
 
