@@ -1,6 +1,10 @@
 #include "participants/common/participant.h"
 
+#include <fstream>
+#include <iterator>
 #include <memory>
+#include <regex>
+#include <vector>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -40,6 +44,28 @@ void SetBuiltinTransports(const ParticipantOptions& options, fdds::DomainPartici
   qos.transport().listen_socket_buffer_size = kSocketBufferBytes;
 }
 
+// The profile_name of the file's participant profile marked is_default_profile="true", or of
+// its only participant profile.
+std::string DefaultParticipantProfile(const std::string& file) {
+  std::ifstream in(file);
+  const std::string xml((std::istreambuf_iterator<char>(in)), {});
+  const std::regex tag(R"re(<participant\s[^>]*>)re");
+  const std::regex name(R"re(profile_name\s*=\s*"([^"]*)")re");
+  const std::regex is_default(R"re(is_default_profile\s*=\s*"true")re");
+  std::vector<std::string> names;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), tag); it != std::sregex_iterator();
+       ++it) {
+    const std::string element = it->str();
+    std::smatch m;
+    if (!std::regex_search(element, m, name)) continue;
+    if (std::regex_search(element, is_default)) return m[1];
+    names.push_back(m[1]);
+  }
+  if (names.size() == 1) return names.front();
+  throw Error("XML profile '" + file +
+              "' has no participant profile marked is_default_profile=\"true\"");
+}
+
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
@@ -49,8 +75,14 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK) {
       throw Error("cannot load XML profile '" + options.profile_file + "'");
     }
-    // The file's default participant profile (is_default_profile="true") now applies.
-    factory->get_default_participant_qos(qos);
+    // The file's default participant profile, by name: Fast DDS 2.9 keeps the default QoS it
+    // computed before the file was loaded (measured: a UDP-only profile still made shared-memory
+    // segments, and a peers list was never used), and resetting it does not help.
+    const std::string profile = DefaultParticipantProfile(options.profile_file);
+    if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw Error("cannot use participant profile '" + profile + "' of '" + options.profile_file +
+                  "'");
+    }
   } else {
     SetBuiltinTransports(options, qos);
   }
