@@ -9,6 +9,17 @@ expect 2 "bogus" "$bin/evoloop-linkcheck" --bogus send
 expect 2 "subcommand" "$bin/evoloop-linkcheck"
 expect 2 "count" "$bin/evoloop-linkcheck" send --count 0
 expect 1 "no-such-profile.xml" "$bin/evoloop-linkcheck" --profile /no-such-profile.xml send
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat >"$tmp/two.xml" <<'XML'
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <participant profile_name="a"><rtps/></participant>
+  <participant profile_name="b"><rtps/></participant>
+</profiles></dds>
+XML
+expect 1 "has no participant profile marked is_default_profile" "$bin/evoloop-linkcheck" \
+  --profile "$tmp/two.xml" send
 expect 1 "domain id 300" "$bin/evoloop-linkcheck" --domain 300 send
 expect 1 "ROS_DOMAIN_ID 'x1'" env ROS_DOMAIN_ID=x1 "$bin/evoloop-linkcheck" send
 expect 2 "bogus" "$bin/evoloop-linkcheck-cyclone" send --bogus
@@ -16,8 +27,6 @@ expect 2 "send' or 'receive" "$bin/evoloop-linkcheck-cyclone" listen
 expect 1 "domain id 300" "$bin/evoloop-linkcheck-cyclone" send --domain 300
 expect 1 "ROS_DOMAIN_ID 'x1'" env ROS_DOMAIN_ID=x1 "$bin/evoloop-linkcheck-cyclone" receive
 
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 printf 'limits:\n  max_speed: 1\n' >"$tmp/unknown_key.yaml"
 printf 'limits:\n  max_linear: -1\n' >"$tmp/negative.yaml"
 printf 'limits: [1, 2\n' >"$tmp/malformed.yaml"
