@@ -18,30 +18,15 @@ VirtualPlaceLikelihoodMode VirtualPlaceLikelihoodModeFromRatio(int ratio) {
 }
 
 ScoreStatistics ComputeScoreStatistics(const std::map<int, double>& raw_scores) {
-  ScoreStatistics stats;
-  double sum = 0.0;
+  std::vector<double> places;  // ascending id, the virtual place left out
+  places.reserve(raw_scores.size());
   for (const auto& [id, score] : raw_scores) {
-    if (id == kVirtualPlaceId) continue;
-    if (score > stats.max) stats.max = score;
-    if (score > 0.0) {
-      sum += score;
-      ++stats.positive_count;
-    }
+    if (id != kVirtualPlaceId) places.push_back(score);
   }
-  if (stats.positive_count == 0) return stats;
-  stats.mean = sum / stats.positive_count;
-  if (stats.positive_count < 2) return stats;
-  double squares = 0.0;
-  for (const auto& [id, score] : raw_scores) {
-    if (id != kVirtualPlaceId && score > 0.0)
-      squares += (score - stats.mean) * (score - stats.mean);
-  }
-  stats.stddev = std::sqrt(squares / (stats.positive_count - 1));
-  return stats;
+  return ComputeScoreStatistics(places);
 }
 
 ScoreStatistics ComputeScoreStatistics(const std::vector<double>& raw_scores) {
-  // As the map version, in the same (ascending id) order.
   ScoreStatistics stats;
   double sum = 0.0;
   for (double score : raw_scores) {

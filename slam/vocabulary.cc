@@ -93,36 +93,17 @@ bool Vocabulary::RemoveNode(int node_id) {
 std::map<int, float> Vocabulary::RawLikelihood(
     const std::vector<int>& query_word_ids, const std::set<int>& candidates, size_t in_ram_nodes,
     const std::map<int, size_t>& entries_per_node) const {
+  // The same scores as the array version, by node id.
+  const std::vector<int> ids(candidates.begin(), candidates.end());
+  std::vector<size_t> entries(ids.size(), 0);
+  for (size_t k = 0; k < ids.size(); ++k) {
+    if (auto e = entries_per_node.find(ids[k]); e != entries_per_node.end()) entries[k] = e->second;
+  }
+  std::vector<float> scores;
+  RawLikelihood(query_word_ids, ids, in_ram_nodes, entries, &scores);
   std::map<int, float> likelihood;
-  for (int id : candidates) likelihood.emplace_hint(likelihood.end(), id, 0.0f);
-  if (in_ram_nodes == 0) return likelihood;
-
-  // uUniqueKeys of the signature's word multimap: unique, ascending; negatives skipped.
-  std::vector<int> words;
-  words.reserve(query_word_ids.size());
-  for (int id : query_word_ids) {
-    if (id > 0) words.push_back(id);
-  }
-  std::sort(words.begin(), words.end());
-  words.erase(std::unique(words.begin(), words.end()), words.end());
-
-  const float n_total = static_cast<float>(in_ram_nodes);
-  for (int word_id : words) {
-    auto word = words_.find(word_id);
-    if (word == words_.end()) continue;
-    const std::map<int, int>& refs = word->second.references;
-    const float n_w = static_cast<float>(refs.size());
-    if (n_w == 0.0f) continue;
-    const float idf = std::log10(n_total / n_w);
-    if (idf == 0.0f) continue;
-    for (const auto& [node, count] : refs) {
-      auto score = likelihood.find(node);
-      if (score == likelihood.end()) continue;
-      auto entries = entries_per_node.find(node);
-      if (entries == entries_per_node.end() || entries->second == 0) continue;
-      score->second += (static_cast<float>(count) * idf) / static_cast<float>(entries->second);
-    }
-  }
+  for (size_t k = 0; k < ids.size(); ++k)
+    likelihood.emplace_hint(likelihood.end(), ids[k], scores[k]);
   return likelihood;
 }
 
