@@ -9,9 +9,18 @@
 //    the true poses as odometry (as RTAB-Map's reference results were made), judged by the poses.
 // Prints accepted, correct and wrong loop closures per sequence and parameter set.
 //
-// usage: evoloop_real_sequences [--data DIR] [FILE.ini|best.json ...]
-//   --data DIR  the shared data folder (default: ../shared/data beside the checkout, or
-//               $EVOLOOP_SHARED_DATA)
+// The corridor also comes in two parts, by the image that closes the loop: corridor-a (images
+// 41-62, the second lap's first half, closing on the first lap's images 1-24) and corridor-b
+// (images 63-84). A choice made on real images is made on corridor-a and reported on
+// corridor-b (docs/ga.md "Feature genes on real images"); the whole run is the same either way,
+// only the counting differs.
+//
+// usage: evoloop_real_sequences [--data DIR] [--sequences LIST] [FILE.ini|best.json ...]
+//   --data DIR        the shared data folder (default: ../shared/data beside the checkout, or
+//                     $EVOLOOP_SHARED_DATA)
+//   --sequences LIST  comma-separated, from corridor, corridor-a, corridor-b, office, lab
+//                     (default: corridor,corridor-a,corridor-b,office,lab)
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -72,15 +81,18 @@ Counts RunJudgedByPoses(const std::string& spec, const evoloop::params::Paramete
 }
 
 // The corridor: samples_GT.bmp, row i and column j white where image i+1 may close on j+1.
-Counts RunCorridor(const std::string& dir, const evoloop::params::Parameters& parameters) {
+// Counts only the images first..last (1-based) as the ones that close a loop.
+Counts RunCorridor(const std::string& dir, const evoloop::params::Parameters& parameters,
+                   int first = 1, int last = 1 << 30) {
   const cv::Mat gt = cv::imread(dir + "/samples_GT.bmp", cv::IMREAD_GRAYSCALE);
   if (gt.empty()) throw std::runtime_error("cannot read " + dir + "/samples_GT.bmp");
   auto source = evoloop::camera::OpenSource("images:" + dir);
   evoloop::slam::LoopClosureDetector detector(parameters);
   Counts c;
   for (int i = 0; auto frame = source->Next(); ++i) {
-    ++c.frames;
     const evoloop::slam::FrameResult r = detector.Process(*frame);
+    if (i + 1 < first || i + 1 > last) continue;
+    ++c.frames;
     bool revisit = false;  // some earlier image shows the same place
     for (int j = 0; i < gt.rows && j < i && j < gt.cols; ++j)
       revisit = revisit || gt.at<uint8_t>(i, j) > 128;
@@ -136,17 +148,60 @@ void Print(const std::string& sequence, const std::string& label, const Counts& 
               c.accepted, c.correct, c.wrong, c.revisits);
 }
 
+std::vector<std::string> SplitList(const std::string& list) {
+  std::vector<std::string> items;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+using ParameterSets = std::vector<std::pair<std::string, evoloop::params::Parameters>>;
+
+void RunSequence(const std::string& name, const std::string& dir, const ParameterSets& sets) {
+  for (const auto& [label, p] : sets) {
+    if (name == "corridor") {
+      Print(name, label, RunCorridor(dir + "/rtabmap_samples", p));
+    } else if (name == "corridor-a") {
+      Print(name, label, RunCorridor(dir + "/rtabmap_samples", p, 41, 62));
+    } else if (name == "corridor-b") {
+      Print(name, label, RunCorridor(dir + "/rtabmap_samples", p, 63, 84));
+    } else if (name == "office") {
+      Print(name, label, RunJudgedByPoses("tum:" + dir + "/tum_fr3_office_17", p, false));
+    } else {
+      Print("lab rotation", label,
+            RunJudgedByPoses("tum:" + dir + "/rendered_lab_rotation", p, true));
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::vector<std::string> known = {"corridor", "corridor-a", "corridor-b", "office", "lab"};
   std::string data;
+  std::vector<std::string> sequences = known;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--data" && i + 1 < argc) {
       data = argv[++i];
+    } else if (arg == "--sequences" && i + 1 < argc) {
+      sequences = SplitList(argv[++i]);
+      for (const std::string& name : sequences) {
+        if (std::find(known.begin(), known.end(), name) == known.end()) {
+          std::fprintf(stderr,
+                       "evoloop_real_sequences: error: unknown sequence '%s' (valid: corridor, "
+                       "corridor-a, corridor-b, office, lab)\n",
+                       name.c_str());
+          return 2;
+        }
+      }
     } else if (arg == "-h" || arg == "--help") {
-      std::printf("usage: evoloop_real_sequences [--data DIR] [FILE.ini|best.json ...]\n");
+      std::printf(
+          "usage: evoloop_real_sequences [--data DIR] [--sequences LIST] [FILE.ini|best.json "
+          "...]\n");
       return 0;
     } else if (!arg.empty() && arg[0] == '-') {
       std::fprintf(stderr, "evoloop_real_sequences: error: unknown option '%s'\n", arg.c_str());
@@ -157,20 +212,11 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string dir = DataDir(data);
-    std::vector<std::pair<std::string, evoloop::params::Parameters>> sets = {
-        {"RTAB-Map defaults", evoloop::params::Parameters{}}};
+    ParameterSets sets = {{"RTAB-Map defaults", evoloop::params::Parameters{}}};
     for (const std::string& f : files) sets.emplace_back(fs::path(f).filename().string(), Load(f));
     std::printf("%-13s %-34s %6s %8s %7s %5s %8s\n", "sequence", "parameters", "frames", "accepted",
                 "correct", "wrong", "revisits");
-    for (const auto& [label, p] : sets)
-      Print("corridor", label, RunCorridor(dir + "/rtabmap_samples", p));
-    for (const auto& [label, p] : sets) {
-      Print("office", label, RunJudgedByPoses("tum:" + dir + "/tum_fr3_office_17", p, false));
-    }
-    for (const auto& [label, p] : sets) {
-      Print("lab rotation", label,
-            RunJudgedByPoses("tum:" + dir + "/rendered_lab_rotation", p, true));
-    }
+    for (const std::string& name : sequences) RunSequence(name, dir, sets);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "evoloop_real_sequences: error: %s\n", e.what());
     return 1;

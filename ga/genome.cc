@@ -87,15 +87,16 @@ std::vector<GeneRange> DefaultExtendedGenes() {
 
 std::vector<GeneRange> EvoloopGenes(bool extensions) {
   // Each range has RTAB-Map's default at one end and goes towards what can add loop closures
-  // (looser verification, more and weaker features); the threshold only goes stricter.
+  // (looser verification, more and weaker features); the threshold only goes stricter, and the
+  // GFTT corners only as weak and dense as the corridor's calibration part allows (docs/ga.md).
   std::vector<GeneRange> genes = {
       {"Rtabmap/LoopThr", 0.11, 0.2, false, 5, 3},
       {"Vis/MinInliers", 6, 20, true, 4},
       {"Vis/MaxFeatures", 1000, 2000, true, 3},
       {"Vis/PnPReprojError", 2.0, 5.0, false, 4, 1},
       {"Kp/MaxFeatures", 500, 1000, true, 3},
-      {"GFTT/QualityLevel", 0.0001, 0.001, false, 4, 4},
-      {"GFTT/MinDistance", 1, 7, true, 3},
+      {"GFTT/QualityLevel", 0.0003, 0.001, false, 3, 4},
+      {"GFTT/MinDistance", 6, 7, true, 1},
       {"Mem/STMSize", 5, 10, true, 3},
   };
   if (extensions) {

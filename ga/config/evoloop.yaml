@@ -7,7 +7,7 @@ ga:
   generations: 4               # 6 + 3 x 3 = 15 candidates
   tournament_size: 2
   crossover_probability: 0.9
-  mutation_probability: 0.03   # about 1.4 of the 48 bits of a child
+  mutation_probability: 0.03   # about 1.4 of the 45 bits of a child
   elitism: keep                # the best are carried with their scores (same episodes for all)
   elites: 3                    # ... three of them: 3 new candidates per generation
   seed_with_defaults: true     # generation 0 holds RTAB-Map's defaults: the run cannot end below
@@ -18,14 +18,16 @@ extended: true
 # (looser verification, more and weaker features); Rtabmap/LoopThr only goes stricter: a looser
 # threshold's extra closures are the false ones that verification hides in RGB-D and lets through
 # without depth, so a simulated RGB-D episode cannot judge it.
+# The GFTT ranges go only as far as real images allow: on the corridor's calibration part, the
+# weaker and denser corners added wrong loop closures (bench/gftt_calibration.sh, docs/ga.md).
 extended_genes:
   - {name: Rtabmap/LoopThr, min: 0.11, max: 0.2, integer: false, bits: 5, decimals: 3}
   - {name: Vis/MinInliers, min: 6, max: 20, integer: true, bits: 4, decimals: -1}
   - {name: Vis/MaxFeatures, min: 1000, max: 2000, integer: true, bits: 3, decimals: -1}
   - {name: Vis/PnPReprojError, min: 2, max: 5, integer: false, bits: 4, decimals: 1}
   - {name: Kp/MaxFeatures, min: 500, max: 1000, integer: true, bits: 3, decimals: -1}
-  - {name: GFTT/QualityLevel, min: 0.0001, max: 0.001, integer: false, bits: 4, decimals: 4}
-  - {name: GFTT/MinDistance, min: 1, max: 7, integer: true, bits: 3, decimals: -1}
+  - {name: GFTT/QualityLevel, min: 0.0003, max: 0.001, integer: false, bits: 3, decimals: 4}
+  - {name: GFTT/MinDistance, min: 6, max: 7, integer: true, bits: 1, decimals: -1}
   - {name: Mem/STMSize, min: 5, max: 10, integer: true, bits: 3, decimals: -1}
   - {name: Evoloop/IcpVerification, min: 0, max: 1, integer: true, bits: 1, decimals: -1}
   - {name: Evoloop/IcpMinOverlap, min: 0.3, max: 0.6, integer: false, bits: 4, decimals: 2}
