@@ -9,11 +9,13 @@
 #
 # usage: bench/ga_method.sh [--preset hard] [--modes "paper evoloop evoloop-portable"]
 #          [--seeds "1 2 3 4 5"] [--rooms 5] [--runs 3] [--robots 2] [--judge auto]
-#          [--out DIR] [--domain ID]        (needs a build: launch_scripts/setup)
+#          [--test-rooms-from 1001] [--out DIR] [--domain ID]   (needs a build: launch_scripts/setup)
 #   --robots N   simulated robots in the training room; the episodes and their results are the
 #                same with any number (lockstep), only the wall time differs
 #   --judge J    the training fitness's judge: auto, ground_truth or odometry (the validation
 #                always reports both judges' counts)
+#   --test-rooms-from N  the first testing room (1001, the held-out rooms); a method is chosen on
+#                another set (101.., the development rooms) before it is run on the held-out ones
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${EVOLOOP_BUILD_DIR:-$root/build}/bin
@@ -24,6 +26,7 @@ rooms=5
 runs=3
 robots=2
 judge=auto
+test_rooms_from=1001
 out=""
 domain=${ROS_DOMAIN_ID:-60}
 while [ $# -gt 0 ]; do
@@ -31,7 +34,11 @@ while [ $# -gt 0 ]; do
     --preset|--modes|--seeds|--rooms|--runs|--robots|--judge|--out|--domain)
       [ $# -ge 2 ] || { echo "ga_method.sh: error: $1 needs a value" >&2; exit 2; }
       declare "${1#--}=$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --test-rooms-from)
+      [ $# -ge 2 ] || { echo "ga_method.sh: error: $1 needs a value" >&2; exit 2; }
+      [[ $2 =~ ^[1-9][0-9]*$ ]] || { echo "ga_method.sh: error: $1 needs a room number" >&2; exit 2; }
+      test_rooms_from=$2; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "ga_method.sh: error: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -55,9 +62,9 @@ robot() {  # robot DOMAIN ID ROOM_SEED LOG: base + camera + SLAM in lockstep und
     --backend sim --log-level warn >>"$log" 2>&1 & pids+=($!)
 }
 
-# The held-out rooms, one robot each, for the whole bench.
-for k in $(seq 1 "$rooms"); do
-  robot "$test_domain" "room$((1000 + k))" "$((1000 + k))" "$out/robots_test.log"
+# The testing rooms, one robot each, for the whole bench.
+for k in $(seq 0 $((rooms - 1))); do
+  robot "$test_domain" "room$((test_rooms_from + k))" "$((test_rooms_from + k))" "$out/robots_test.log"
 done
 
 summary=()

@@ -16,9 +16,15 @@
 namespace evoloop::ga {
 namespace {
 
-const std::vector<std::string> kTopKeys = {
-    "mode",    "ga",        "curve", "extended", "extended_genes", "fixed_parameters",
-    "fitness", "evaluation"};
+const std::vector<std::string> kTopKeys = {"mode",
+                                           "ga",
+                                           "curve",
+                                           "extended",
+                                           "extended_genes",
+                                           "fixed_parameters",
+                                           "seed_individuals",
+                                           "fitness",
+                                           "evaluation"};
 const std::vector<std::string> kGaKeys = {"population",
                                           "generations",
                                           "tournament_size",
@@ -228,6 +234,29 @@ std::vector<FixedParameter> ReadFixedParameters(YamlReader& reader, const YAML::
   return fixed;
 }
 
+std::vector<params::KeyValues> ReadSeedIndividuals(YamlReader& reader, const YAML::Node& node) {
+  if (node.IsNull()) return {};
+  if (!node.IsSequence()) {
+    reader.Fail(node, "seed_individuals", "expected a list of mappings of gene names to values");
+  }
+  std::vector<params::KeyValues> seeds;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const std::string where = "seed_individuals[" + std::to_string(i) + "]";
+    const YAML::Node item = node[i];
+    if (!item.IsMap()) reader.Fail(item, where, "expected a mapping of gene names to values");
+    params::KeyValues values;
+    for (const auto& entry : item) {
+      const std::string name = reader.String(entry.first, where);
+      for (const params::KeyValue& kv : values) {
+        if (kv.key == name) reader.Fail(entry.first, where + "." + name, "key given twice");
+      }
+      values.push_back({name, reader.String(entry.second, where + "." + name)});
+    }
+    seeds.push_back(std::move(values));
+  }
+  return seeds;
+}
+
 void ReadFitness(YamlReader& reader, const YAML::Node& node, FitnessOptions* fitness) {
   reader.CheckMap(node, "fitness", kFitnessKeys);
   if (node["kind"]) {
@@ -361,10 +390,23 @@ bool operator==(const FixedParameter& a, const FixedParameter& b) {
   return a.name == b.name && a.value == b.value;
 }
 
+namespace {
+bool SameSeeds(const std::vector<params::KeyValues>& a, const std::vector<params::KeyValues>& b) {
+  const auto same = [](const params::KeyValues& x, const params::KeyValues& y) {
+    return std::equal(x.begin(), x.end(), y.begin(), y.end(),
+                      [](const params::KeyValue& p, const params::KeyValue& q) {
+                        return p.key == q.key && p.value == q.value;
+                      });
+  };
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), same);
+}
+}  // namespace
+
 bool operator==(const GaConfig& a, const GaConfig& b) {
   return a.mode == b.mode && a.ga == b.ga && a.curve == b.curve && a.extended == b.extended &&
          a.extended_genes == b.extended_genes && a.fixed_parameters == b.fixed_parameters &&
-         a.fitness == b.fitness && a.evaluation == b.evaluation;
+         SameSeeds(a.seed_individuals, b.seed_individuals) && a.fitness == b.fitness &&
+         a.evaluation == b.evaluation;
 }
 
 GaConfig DefaultConfig() { return PaperConfig(); }
@@ -389,6 +431,19 @@ GaConfig EvoloopConfig(bool extensions) {
   config.curve = CurveKind::kGaussian;
   config.extended = true;
   config.extended_genes = EvoloopGenes(extensions);
+  // The loosest corner: every range at its end away from the default, Rtabmap/LoopThr (whose
+  // range only goes stricter) at the default. With RTAB-Map's defaults it brackets the
+  // trade-off the fitness weighs; their children try subsets of the loosened genes.
+  params::KeyValues loosest = {
+      {"Vis/MinInliers", "6"},    {"Vis/MaxFeatures", "2000"},     {"Vis/PnPReprojError", "5"},
+      {"Kp/MaxFeatures", "1000"}, {"GFTT/QualityLevel", "0.0003"}, {"GFTT/MinDistance", "6"},
+      {"Mem/STMSize", "5"}};
+  if (extensions) {
+    loosest.push_back({"Evoloop/IcpVerification", "true"});
+    loosest.push_back({"Evoloop/IcpMinOverlap", "0.3"});
+    loosest.push_back({"Evoloop/IcpMaxFitness", "0.04"});
+  }
+  config.seed_individuals = {loosest};
   config.fitness.kind = FitnessKind::kPrecisionAware;
   config.evaluation.start_headings_deg = {0.0, 189.0};
   return config;
@@ -464,6 +519,20 @@ void Validate(const GaConfig& config) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("fixed_parameters: ") + e.what());
   }
+  const size_t seeded = config.seed_individuals.size() + (config.ga.seed_with_defaults ? 1 : 0);
+  if (seeded > static_cast<size_t>(config.ga.population)) {
+    throw std::invalid_argument(
+        "seed_individuals: " + std::to_string(seeded) +
+        " individuals seeded (with the defaults), more than ga.population " +
+        std::to_string(config.ga.population));
+  }
+  for (size_t i = 0; i < config.seed_individuals.size(); ++i) {
+    try {
+      SeedVariables(layout, config.seed_individuals[i]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("seed_individuals[" + std::to_string(i) + "]." + e.what());
+    }
+  }
   const auto& headings = config.evaluation.start_headings_deg;
   if (headings.empty() || headings.size() > kMaxHeadings) {
     throw std::invalid_argument("evaluation.start_headings_deg must list 1 to " +
@@ -526,6 +595,9 @@ GaConfig ParseConfig(const std::string& yaml_text, const std::string& origin) {
   if (root["fixed_parameters"]) {
     config.fixed_parameters = ReadFixedParameters(reader, root["fixed_parameters"]);
   }
+  if (root["seed_individuals"]) {
+    config.seed_individuals = ReadSeedIndividuals(reader, root["seed_individuals"]);
+  }
   if (root["fitness"]) ReadFitness(reader, root["fitness"], &config.fitness);
   if (root["evaluation"]) ReadEvaluation(reader, root["evaluation"], &config.evaluation);
   try {
@@ -573,6 +645,14 @@ std::string ToYaml(const GaConfig& config) {
   out << "fixed_parameters:" << (config.fixed_parameters.empty() ? " {}" : "") << "\n";
   for (const FixedParameter& f : config.fixed_parameters) {
     out << "  " << Quoted(f.name) << ": " << Quoted(f.value) << "\n";
+  }
+  out << "seed_individuals:" << (config.seed_individuals.empty() ? " []" : "") << "\n";
+  for (const params::KeyValues& seed : config.seed_individuals) {
+    out << "  - {";
+    for (size_t i = 0; i < seed.size(); ++i) {
+      out << (i ? ", " : "") << Quoted(seed[i].key) << ": " << Quoted(seed[i].value);
+    }
+    out << "}\n";
   }
   out << "fitness:\n"
       << "  kind: " << FitnessName(config.fitness.kind) << "\n"

@@ -78,6 +78,10 @@ struct GaConfig {
   bool extended = false;  // append extended_genes after the curve's variables
   std::vector<GeneRange> extended_genes = DefaultExtendedGenes();
   std::vector<FixedParameter> fixed_parameters;
+  // More individuals of generation 0 (after RTAB-Map's defaults with ga.seed_with_defaults),
+  // each the defaults with some parameter genes set, e.g. where a user stands today, or the
+  // loosest corner of evoloop's ranges. Each name must be a gene and each value in its range.
+  std::vector<params::KeyValues> seed_individuals;
   FitnessOptions fitness;
   EvaluationOptions evaluation;
 };

@@ -320,6 +320,32 @@ std::vector<double> DefaultVariables(const ChromosomeLayout& layout) {
   return values;
 }
 
+std::vector<double> SeedVariables(const ChromosomeLayout& layout, const params::KeyValues& values) {
+  std::vector<double> variables = DefaultVariables(layout);
+  const std::vector<GeneRange>& genes = layout.genes();
+  for (const params::KeyValue& kv : values) {
+    size_t i = layout.curve_variables();
+    while (i < genes.size() && genes[i].name != kv.key) ++i;
+    if (i == genes.size()) throw std::invalid_argument(kv.key + ": not a parameter gene");
+    double value = 0;
+    if (kv.value == "true" || kv.value == "false") {
+      value = kv.value == "true" ? 1 : 0;
+    } else {
+      const char* end = kv.value.data() + kv.value.size();
+      const auto [ptr, ec] = std::from_chars(kv.value.data(), end, value);
+      if (ec != std::errc() || ptr != end || !std::isfinite(value))
+        throw std::invalid_argument(kv.key + ": '" + kv.value + "' is not a number");
+    }
+    if (value < genes[i].min || value > genes[i].max) {
+      throw std::invalid_argument(kv.key + ": " + kv.value + " lies outside its gene's range [" +
+                                  FormatDouble(genes[i].min) + ", " + FormatDouble(genes[i].max) +
+                                  "]");
+    }
+    variables[i] = value;
+  }
+  return variables;
+}
+
 Genome Encode(const ChromosomeLayout& layout, const std::vector<double>& variables) {
   const std::vector<GeneRange>& genes = layout.genes();
   if (variables.size() != genes.size()) {

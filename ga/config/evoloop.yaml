@@ -3,7 +3,7 @@
 # genes for what moves the count and a fitness that charges false loop closures.
 mode: evoloop
 ga:
-  population: 6                # RTAB-Map's defaults and 5 random candidates first
+  population: 6                # RTAB-Map's defaults, the loosest corner, 4 random
   generations: 4               # 6 + 3 x 3 = 15 candidates
   tournament_size: 2
   crossover_probability: 0.9
@@ -33,6 +33,13 @@ extended_genes:
   - {name: Evoloop/IcpMinOverlap, min: 0.3, max: 0.6, integer: false, bits: 4, decimals: 2}
   - {name: Evoloop/IcpMaxFitness, min: 0.02, max: 0.04, integer: false, bits: 4, decimals: 3}
 fixed_parameters: {}
+# Generation 0 after RTAB-Map's defaults: the loosest corner, every range at its end away from
+# the default (Rtabmap/LoopThr, whose range only goes stricter, at the default). The two bracket
+# the trade-off the fitness weighs; their children try subsets of the loosened genes.
+seed_individuals:
+  - {Vis/MinInliers: 6, Vis/MaxFeatures: 2000, Vis/PnPReprojError: 5, Kp/MaxFeatures: 1000,
+     GFTT/QualityLevel: 0.0003, GFTT/MinDistance: 6, Mem/STMSize: 5,
+     Evoloop/IcpVerification: true, Evoloop/IcpMinOverlap: 0.3, Evoloop/IcpMaxFitness: 0.04}
 fitness:
   kind: precision_aware        # true positives minus penalty * false positives
   false_positive_penalty: 2.0

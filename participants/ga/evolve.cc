@@ -118,6 +118,9 @@ void Evolution::Start() {
   if (run_.config.ga.seed_with_defaults) {
     seeds.push_back(ga::Encode(layout_, ga::DefaultVariables(layout_)));
   }
+  for (const params::KeyValues& values : run_.config.seed_individuals) {
+    seeds.push_back(ga::Encode(layout_, ga::SeedVariables(layout_, values)));
+  }
   engine_.emplace(run_.config.ga, layout_.bits(), seeds);
   ga::WriteFileAtomically((dir_ / "config.yaml").string(), ga::ToYaml(run_.config));
   log_ = std::make_unique<ga::EvaluationLog>((dir_ / "evaluations.jsonl").string());

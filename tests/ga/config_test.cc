@@ -142,6 +142,12 @@ TEST(GaConfig, YamlRoundTripOfEveryField) {
       [](GaConfig& c) { c.evaluation.timeout_s = 33.5; },
       [](GaConfig& c) { c.evaluation.max_attempts = 1; },
       [](GaConfig& c) { c.evaluation.same_noise = true; },
+      [](GaConfig& c) {
+        c.extended = true;
+        c.fixed_parameters.clear();
+        c.seed_individuals = {{{"Mem/STMSize", "5"}, {"Vis/MinInliers", "6"}},
+                              {{"Rtabmap/LoopThr", "0.3"}}};
+      },
   };
   for (size_t i = 0; i < edits.size(); ++i) {
     GaConfig config = DefaultConfig();
@@ -242,6 +248,24 @@ TEST(GaConfig, InvalidValuesNameTheKey) {
   ExpectError("fitness: {judge: oracle}", "fitness.judge");
   ExpectError("mode: 'my run'", "mode");
   ExpectError("extended_genes: [{name: A, max: 1}]", "extended_genes[0].min");
+  // A seed individual names parameter genes, within their ranges, and fits the population.
+  const std::string genes =
+      "extended: true\nfixed_parameters: {}\nextended_genes: [{name: Vis/MinInliers, min: 6, "
+      "max: 20, integer: true, bits: 4}]\n";
+  ExpectError(genes + "seed_individuals: [{Vis/MinInliers: 40}]",
+              "seed_individuals[0].Vis/MinInliers: 40 lies outside its gene's range [6, 20]");
+  ExpectError(genes + "seed_individuals: [{Vis/MinInliers: 8}, {Mem/STMSize: 5}]",
+              "seed_individuals[1].Mem/STMSize: not a parameter gene");
+  ExpectError(genes + "seed_individuals: [{Vis/MinInliers: eight}]",
+              "seed_individuals[0].Vis/MinInliers: 'eight' is not a number");
+  ExpectError(genes + "seed_individuals: [{Vis/MinInliers: 8, Vis/MinInliers: 9}]",
+              "seed_individuals[0].Vis/MinInliers");
+  ExpectError(genes + "seed_individuals: {Vis/MinInliers: 8}", "seed_individuals");
+  ExpectError(genes +
+                  "ga: {population: 2, seed_with_defaults: true}\nseed_individuals: "
+                  "[{Vis/MinInliers: 8}, {Vis/MinInliers: 9}]",
+              "seed_individuals: 3 individuals seeded (with the defaults), more than "
+              "ga.population 2");
   // Validation errors carry the key's line.
   EXPECT_EQ(ParseError("ga:\n  seed: 3\n  population: 0\n"),
             "test.yaml:3: ga.population must be at least 2 (got 0)");

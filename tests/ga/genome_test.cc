@@ -264,6 +264,43 @@ TEST(GaEvoloop, TheDefaultIndividualDecodesToRtabmapsDefaultsExactly) {
   }
 }
 
+// evoloop's second individual, the loosest corner, decodes to exactly the values its config
+// names (every gene's quantisation hits its range's end), the rest at RTAB-Map's defaults.
+TEST(GaEvoloop, TheSeedIndividualsDecodeExactly) {
+  for (const bool extensions : {false, true}) {
+    const GaConfig config = EvoloopConfig(extensions);
+    ASSERT_EQ(config.seed_individuals.size(), 1u);
+    const ChromosomeLayout layout = ChromosomeLayout::FromConfig(config);
+    const params::KeyValues& seed = config.seed_individuals[0];
+    const Decoded d = Decode(layout, Encode(layout, SeedVariables(layout, seed)));
+    for (size_t i = 0; i < 18; ++i) EXPECT_EQ(d.prediction_lc[i], params::kDefaultPredictionLc[i]);
+    size_t set = 0;
+    for (const auto& [name, value] : d.parameters) {
+      std::string want = params::DefaultValue(name);
+      for (const params::KeyValue& kv : seed) {
+        if (kv.key == name) want = kv.value, ++set;
+      }
+      if (want == "true" || want == "false") {
+        EXPECT_EQ(value, want) << name;
+      } else {
+        EXPECT_EQ(std::stod(value), std::stod(want)) << name;  // "3e-04" is 0.0003
+      }
+    }
+    EXPECT_EQ(set, seed.size());              // every named gene is one of the chromosome's
+    EXPECT_EQ(set + 1, d.parameters.size());  // all but Rtabmap/LoopThr, which only goes stricter
+  }
+}
+
+TEST(GaEvoloop, SeedVariablesRefusesWhatIsNoGeneValue) {
+  const ChromosomeLayout layout = ChromosomeLayout::FromConfig(EvoloopConfig(false));
+  EXPECT_THROW(SeedVariables(layout, {{"Evoloop/IcpVerification", "true"}}),
+               std::invalid_argument);  // a gene only with the extensions
+  EXPECT_THROW(SeedVariables(layout, {{"LC", "0.3"}}), std::invalid_argument);  // the curve's
+  EXPECT_THROW(SeedVariables(layout, {{"Vis/MinInliers", "5"}}), std::invalid_argument);
+  EXPECT_THROW(SeedVariables(layout, {{"Vis/MinInliers", "6x"}}), std::invalid_argument);
+  EXPECT_EQ(SeedVariables(layout, {}), DefaultVariables(layout));
+}
+
 TEST(GaEvoloop, GaussianCurveNarrowsAndWidens) {
   const PredictionLc d = DefaultPredictionLc();
   EXPECT_EQ(GaussianCurve(0.36, 1.0), d);

@@ -130,5 +130,49 @@ TEST(GaRunTest, ARunWritesEveryOutputAndAResumedRunEndsTheSame) {
   EXPECT_DOUBLE_EQ(v["default_mean"].get<double>(), mean);
 }
 
+// Generation 0 is RTAB-Map's defaults, then the config's seed individuals, then random ones
+// (evoloop's method seeds the loosest corner second: docs/ga.md).
+TEST(GaRunTest, GenerationZeroHoldsTheDefaultsThenTheSeedIndividuals) {
+  evoloop::testing::TempDir dir("ga_seeded");
+  Process base("evoloop-base", {"--robot-id", "r1", "--time", "sim", "--log-level", "warn"});
+  Process sensor("evoloop-sensor", {"--backend", "sim", "--time", "lockstep", "--rate", "1",
+                                    "--preset", "hard", "--seed", "3", "--log-level", "warn"});
+  Process slam("evoloop-slam",
+               {"--robot-id", "r1", "--lockstep", "--backend", "sim", "--log-level", "warn"});
+  const fs::path config = dir / "seeded.yaml";
+  std::ofstream(config) << R"(mode: seeded
+ga: {population: 3, generations: 1, seed_with_defaults: true, seed: 2}
+curve: gaussian
+extended: true
+extended_genes:
+  - {name: Vis/MinInliers, min: 6, max: 20, integer: true, bits: 4}
+  - {name: Mem/STMSize, min: 5, max: 10, integer: true, bits: 3}
+fixed_parameters: {}
+seed_individuals: [{Vis/MinInliers: 6, Mem/STMSize: 5}]
+fitness: {kind: precision_aware}
+)";
+  const fs::path out = dir / "run";
+  {
+    Process ga("evoloop-ga", {"evolve", "--config", config.string(), "--out", out.string(),
+                              "--log-level", "warn"});
+    ASSERT_EQ(ga.Wait(milliseconds(240000)), 0);
+  }
+  using Values = std::map<std::string, std::string>;
+  std::map<int, Values> parameters;  // by index in generation 0
+  for (const auto& r : ga::EvaluationLog::Read((out / "evaluations.jsonl").string())) {
+    EXPECT_EQ(r.generation, 0) << r.evaluation_id;
+    parameters[r.index].insert(r.parameters.begin(), r.parameters.end());
+  }
+  ASSERT_EQ(parameters.size(), 3u);
+  EXPECT_EQ(parameters[0], (Values{{"Vis/MinInliers", "20"}, {"Mem/STMSize", "10"}}));
+  EXPECT_EQ(parameters[1], (Values{{"Vis/MinInliers", "6"}, {"Mem/STMSize", "5"}}));
+  EXPECT_EQ(parameters[2].size(), 2u);  // a random one
+  std::ifstream written(out / "config.yaml");
+  const std::string yaml((std::istreambuf_iterator<char>(written)), {});
+  EXPECT_NE(yaml.find("seed_individuals:\n  - {\"Vis/MinInliers\": \"6\", \"Mem/STMSize\": \"5\"}"),
+            std::string::npos)
+      << yaml;
+}
+
 }  // namespace
 }  // namespace evoloop
