@@ -44,6 +44,17 @@ std::map<std::string, Outcome> ByEvaluation(const std::vector<ga::EvaluationReco
   return out;
 }
 
+// One simulated robot in lockstep, as the demo starts it: base, camera and SLAM processes.
+struct SimRobot {
+  SimRobot(const std::string& preset, const std::string& room)
+      : base("evoloop-base", {"--robot-id", "r1", "--time", "sim", "--log-level", "warn"}),
+        sensor("evoloop-sensor", {"--backend", "sim", "--time", "lockstep", "--rate", "1",
+                                  "--preset", preset, "--seed", room, "--log-level", "warn"}),
+        slam("evoloop-slam",
+             {"--robot-id", "r1", "--lockstep", "--backend", "sim", "--log-level", "warn"}) {}
+  Process base, sensor, slam;
+};
+
 std::vector<std::string> GaArgs(const fs::path& out) {
   return {"evolve", "--out", out.string(), "--population",    "3",           "--generations", "2",
           "--seed", "5",     "--fitness",  "precision_aware", "--log-level", "warn"};
@@ -51,11 +62,7 @@ std::vector<std::string> GaArgs(const fs::path& out) {
 
 TEST(GaRunTest, ARunWritesEveryOutputAndAResumedRunEndsTheSame) {
   evoloop::testing::TempDir dir("ga_run");
-  Process base("evoloop-base", {"--robot-id", "r1", "--time", "sim", "--log-level", "warn"});
-  Process sensor("evoloop-sensor", {"--backend", "sim", "--time", "lockstep", "--rate", "1",
-                                    "--preset", "lab", "--seed", "7", "--log-level", "warn"});
-  Process slam("evoloop-slam",
-               {"--robot-id", "r1", "--lockstep", "--backend", "sim", "--log-level", "warn"});
+  const SimRobot robot("lab", "7");
 
   const fs::path whole = dir / "whole";
   {
@@ -134,11 +141,7 @@ TEST(GaRunTest, ARunWritesEveryOutputAndAResumedRunEndsTheSame) {
 // (evoloop's method seeds the loosest corner second: docs/ga.md).
 TEST(GaRunTest, GenerationZeroHoldsTheDefaultsThenTheSeedIndividuals) {
   evoloop::testing::TempDir dir("ga_seeded");
-  Process base("evoloop-base", {"--robot-id", "r1", "--time", "sim", "--log-level", "warn"});
-  Process sensor("evoloop-sensor", {"--backend", "sim", "--time", "lockstep", "--rate", "1",
-                                    "--preset", "hard", "--seed", "3", "--log-level", "warn"});
-  Process slam("evoloop-slam",
-               {"--robot-id", "r1", "--lockstep", "--backend", "sim", "--log-level", "warn"});
+  const SimRobot robot("hard", "3");
   const fs::path config = dir / "seeded.yaml";
   std::ofstream(config) << R"(mode: seeded
 ga: {population: 3, generations: 1, seed_with_defaults: true, seed: 2}
