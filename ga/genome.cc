@@ -336,6 +336,9 @@ std::vector<double> SeedVariables(const ChromosomeLayout& layout, const params::
       if (ec != std::errc() || ptr != end || !std::isfinite(value))
         throw std::invalid_argument(kv.key + ": '" + kv.value + "' is not a number");
     }
+    if (genes[i].integer && value != std::floor(value)) {
+      throw std::invalid_argument(kv.key + ": " + kv.value + " is not an integer");
+    }
     if (value < genes[i].min || value > genes[i].max) {
       throw std::invalid_argument(kv.key + ": " + kv.value + " lies outside its gene's range [" +
                                   FormatDouble(genes[i].min) + ", " + FormatDouble(genes[i].max) +

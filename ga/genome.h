@@ -130,7 +130,7 @@ Decoded Decode(const ChromosomeLayout& layout, const Genome& genome);
 std::vector<double> DefaultVariables(const ChromosomeLayout& layout);
 // DefaultVariables with the named parameter genes set to the given values (true/false for 1/0).
 // Throws std::invalid_argument "NAME: why" for a name that is no parameter gene, a value that
-// is no number or lies outside the gene's range.
+// is no number (no integer for an integer gene) or lies outside the gene's range.
 std::vector<double> SeedVariables(const ChromosomeLayout& layout, const params::KeyValues& values);
 // kGaussian's curve for LC and width.
 PredictionLc GaussianCurve(double lc, double width);

@@ -298,6 +298,8 @@ TEST(GaEvoloop, SeedVariablesRefusesWhatIsNoGeneValue) {
   EXPECT_THROW(SeedVariables(layout, {{"LC", "0.3"}}), std::invalid_argument);  // the curve's
   EXPECT_THROW(SeedVariables(layout, {{"Vis/MinInliers", "5"}}), std::invalid_argument);
   EXPECT_THROW(SeedVariables(layout, {{"Vis/MinInliers", "6x"}}), std::invalid_argument);
+  EXPECT_THROW(SeedVariables(layout, {{"Vis/MinInliers", "6.5"}}), std::invalid_argument);
+  EXPECT_THROW(SeedVariables(layout, {{"Vis/MinInliers", "nan"}}), std::invalid_argument);
   EXPECT_EQ(SeedVariables(layout, {}), DefaultVariables(layout));
 }
 
