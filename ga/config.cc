@@ -390,22 +390,10 @@ bool operator==(const FixedParameter& a, const FixedParameter& b) {
   return a.name == b.name && a.value == b.value;
 }
 
-namespace {
-bool SameSeeds(const std::vector<params::KeyValues>& a, const std::vector<params::KeyValues>& b) {
-  const auto same = [](const params::KeyValues& x, const params::KeyValues& y) {
-    return std::equal(x.begin(), x.end(), y.begin(), y.end(),
-                      [](const params::KeyValue& p, const params::KeyValue& q) {
-                        return p.key == q.key && p.value == q.value;
-                      });
-  };
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(), same);
-}
-}  // namespace
-
 bool operator==(const GaConfig& a, const GaConfig& b) {
   return a.mode == b.mode && a.ga == b.ga && a.curve == b.curve && a.extended == b.extended &&
          a.extended_genes == b.extended_genes && a.fixed_parameters == b.fixed_parameters &&
-         SameSeeds(a.seed_individuals, b.seed_individuals) && a.fitness == b.fitness &&
+         a.seed_individuals == b.seed_individuals && a.fitness == b.fitness &&
          a.evaluation == b.evaluation;
 }
 

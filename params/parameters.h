@@ -114,6 +114,9 @@ struct KeyValue {
   std::string key;
   std::string value;
 };
+inline bool operator==(const KeyValue& a, const KeyValue& b) {
+  return a.key == b.key && a.value == b.value;
+}
 using KeyValues = std::vector<KeyValue>;
 
 enum class ParameterType { kBool, kInt, kDouble, kDoubleList };
