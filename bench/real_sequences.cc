@@ -12,8 +12,8 @@
 // The corridor also comes in two parts, by the image that closes the loop: corridor-a (images
 // 41-62, the second lap's first half, closing on the first lap's images 1-24) and corridor-b
 // (images 63-84). A choice made on real images is made on corridor-a and reported on
-// corridor-b (docs/ga.md "Feature genes on real images"); the whole run is the same either way,
-// only the counting differs.
+// corridor-b (docs/ga.md "Feature genes on real images"); the corridor runs once, and each part
+// is counted from that run.
 //
 // usage: evoloop_real_sequences [--data DIR] [--sequences LIST] [FILE.ini|best.json ...]
 //   --data DIR        the shared data folder (default: ../shared/data beside the checkout, or
@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -81,27 +82,43 @@ Counts RunJudgedByPoses(const std::string& spec, const evoloop::params::Paramete
 }
 
 // The corridor: samples_GT.bmp, row i and column j white where image i+1 may close on j+1.
-// Counts only the images first..last (1-based) as the ones that close a loop.
-Counts RunCorridor(const std::string& dir, const evoloop::params::Parameters& parameters,
-                   int first = 1, int last = 1 << 30) {
+// One entry per image, judged; its parts are counted from the same run (CountImages).
+struct CorridorImage {
+  bool revisit = false;  // some earlier image shows the same place
+  bool closed = false;
+  bool right = false;
+};
+
+std::vector<CorridorImage> RunCorridor(const std::string& dir,
+                                       const evoloop::params::Parameters& parameters) {
   const cv::Mat gt = cv::imread(dir + "/samples_GT.bmp", cv::IMREAD_GRAYSCALE);
   if (gt.empty()) throw std::runtime_error("cannot read " + dir + "/samples_GT.bmp");
   auto source = evoloop::camera::OpenSource("images:" + dir);
   evoloop::slam::LoopClosureDetector detector(parameters);
-  Counts c;
+  std::vector<CorridorImage> images;
   for (int i = 0; auto frame = source->Next(); ++i) {
     const evoloop::slam::FrameResult r = detector.Process(*frame);
-    if (i + 1 < first || i + 1 > last) continue;
-    ++c.frames;
-    bool revisit = false;  // some earlier image shows the same place
+    CorridorImage image;
     for (int j = 0; i < gt.rows && j < i && j < gt.cols; ++j)
-      revisit = revisit || gt.at<uint8_t>(i, j) > 128;
-    c.revisits += revisit ? 1 : 0;
-    if (r.loop_closure_id == 0) continue;
+      image.revisit = image.revisit || gt.at<uint8_t>(i, j) > 128;
+    image.closed = r.loop_closure_id != 0;
+    image.right = image.closed && i < gt.rows && r.loop_closure_id - 1 < gt.cols &&
+                  gt.at<uint8_t>(i, r.loop_closure_id - 1) > 128;
+    images.push_back(image);
+  }
+  return images;
+}
+
+// The images first..last (1-based) as the ones that close a loop.
+Counts CountImages(const std::vector<CorridorImage>& images, int first, int last) {
+  Counts c;
+  for (int n = first; n <= last && n <= static_cast<int>(images.size()); ++n) {
+    const CorridorImage& image = images[n - 1];
+    ++c.frames;
+    c.revisits += image.revisit ? 1 : 0;
+    if (!image.closed) continue;
     ++c.accepted;
-    const bool right = i < gt.rows && r.loop_closure_id - 1 < gt.cols &&
-                       gt.at<uint8_t>(i, r.loop_closure_id - 1) > 128;
-    (right ? c.correct : c.wrong)++;
+    (image.right ? c.correct : c.wrong)++;
   }
   return c;
 }
@@ -159,15 +176,26 @@ std::vector<std::string> SplitList(const std::string& list) {
 
 using ParameterSets = std::vector<std::pair<std::string, evoloop::params::Parameters>>;
 
-void RunSequence(const std::string& name, const std::string& dir, const ParameterSets& sets) {
+// Prints one row per parameter set. The corridor runs once per set, whichever parts are asked
+// for (`corridor` caches it).
+void RunSequence(const std::string& name, const std::string& dir, const ParameterSets& sets,
+                 std::vector<std::vector<CorridorImage>>& corridor) {
+  if (name.rfind("corridor", 0) == 0) {
+    if (corridor.empty()) {
+      for (const auto& set : sets)
+        corridor.push_back(RunCorridor(dir + "/rtabmap_samples", set.second));
+    }
+    const int first = name == "corridor-a" ? 41 : name == "corridor-b" ? 63 : 1;
+    const int last = name == "corridor-a"   ? 62
+                     : name == "corridor-b" ? 84
+                                            : std::numeric_limits<int>::max();
+    for (size_t k = 0; k < sets.size(); ++k) {
+      Print(name, sets[k].first, CountImages(corridor[k], first, last));
+    }
+    return;
+  }
   for (const auto& [label, p] : sets) {
-    if (name == "corridor") {
-      Print(name, label, RunCorridor(dir + "/rtabmap_samples", p));
-    } else if (name == "corridor-a") {
-      Print(name, label, RunCorridor(dir + "/rtabmap_samples", p, 41, 62));
-    } else if (name == "corridor-b") {
-      Print(name, label, RunCorridor(dir + "/rtabmap_samples", p, 63, 84));
-    } else if (name == "office") {
+    if (name == "office") {
       Print(name, label, RunJudgedByPoses("tum:" + dir + "/tum_fr3_office_17", p, false));
     } else {
       Print("lab rotation", label,
@@ -216,7 +244,8 @@ int main(int argc, char** argv) {
     for (const std::string& f : files) sets.emplace_back(fs::path(f).filename().string(), Load(f));
     std::printf("%-13s %-34s %6s %8s %7s %5s %8s\n", "sequence", "parameters", "frames", "accepted",
                 "correct", "wrong", "revisits");
-    for (const std::string& name : sequences) RunSequence(name, dir, sets);
+    std::vector<std::vector<CorridorImage>> corridor;
+    for (const std::string& name : sequences) RunSequence(name, dir, sets, corridor);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "evoloop_real_sequences: error: %s\n", e.what());
     return 1;
